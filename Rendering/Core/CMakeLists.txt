@@ -1,0 +1,22 @@
+# The algorithm in plain C++ (no VTK, OpenGL or MPI types): sampler, partial composites,
+# compositor, camera/screen mapping, exact predicates, cell splitting.
+set(_hvr_core_sources
+  HvrCompositor.cxx
+  HvrFrame.cxx
+  HvrParallel.cxx
+  HvrPredicates.cxx
+  HvrSampler.cxx
+  HvrTetrahedralize.cxx
+  HvrTransferFunction.cxx
+  HvrView.cxx)
+
+add_library(HybridVolumeCore STATIC ${_hvr_core_sources})
+add_library(HybridVolume::Core ALIAS HybridVolumeCore)
+set_target_properties(HybridVolumeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(HybridVolumeCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_features(HybridVolumeCore PUBLIC cxx_std_17)
+find_package(Threads REQUIRED)
+target_link_libraries(HybridVolumeCore PUBLIC Threads::Threads)
+# The exactness arguments (predicate error bounds, bit-identical sample positions on every
+# process) assume plain IEEE double arithmetic: no fused multiply-add contraction.
+target_compile_options(HybridVolumeCore PRIVATE -ffp-contract=off)

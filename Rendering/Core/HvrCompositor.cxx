@@ -1,0 +1,53 @@
+#include "HvrCompositor.h"
+
+#include <algorithm>
+#include <atomic>
+
+namespace hvr
+{
+int64_t CompositePixel(Partial* begin, Partial* end, float acc[4])
+{
+  if (!std::is_sorted(begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; }))
+  {
+    std::sort(begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; });
+  }
+  int64_t overlaps = 0;
+  int32_t last = -1;
+  bool any = false;
+  for (Partial* p = begin; p != end; ++p)
+  {
+    if (any && p->First <= last)
+    {
+      ++overlaps;
+    }
+    CompositeBehind(acc, *p);
+    last = std::max(last, p->Last);
+    any = true;
+  }
+  return overlaps;
+}
+
+void CompositePartials(PartialImage& in, const ParallelFor& pfor, std::vector<float>& rgba,
+  CompositeStats& stats)
+{
+  const int64_t npix = static_cast<int64_t>(in.Width) * in.Height;
+  rgba.assign(4 * static_cast<size_t>(npix), 0.f);
+  stats = CompositeStats();
+  stats.Partials = static_cast<int64_t>(in.Partials.size());
+  if (npix == 0 || in.Offsets.size() != static_cast<size_t>(npix + 1))
+  {
+    return;
+  }
+  std::atomic<int64_t> overlaps(0);
+  Partial* data = in.Partials.data();
+  pfor(npix, 4096, [&](int64_t b, int64_t e) {
+    int64_t local = 0;
+    for (int64_t p = b; p < e; ++p)
+    {
+      local += CompositePixel(data + in.Offsets[p], data + in.Offsets[p + 1], &rgba[4 * p]);
+    }
+    overlaps += local;
+  });
+  stats.Overlaps = overlaps.load();
+}
+} // namespace hvr

@@ -1,0 +1,68 @@
+#include "HvrTransferFunction.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hvr
+{
+
+bool TransferFunction::Set(double lo, double hi, const std::vector<float>& rgb,
+  const std::vector<float>& opacity, double unitDistance)
+{
+  const size_t n = opacity.size();
+  this->Entries.clear();
+  this->Tau.clear();
+  this->NextVisible.clear();
+  if (n < 2 || rgb.size() != 3 * n || !(unitDistance > 0) || !std::isfinite(lo) ||
+    !std::isfinite(hi))
+  {
+    return false;
+  }
+  if (!(hi > lo))
+  {
+    hi = lo + 1.0; // constant field: every scalar maps to entry 0
+  }
+  this->Lo = lo;
+  this->Hi = hi;
+  this->LoF = static_cast<float>(lo);
+  this->ScaleF = static_cast<float>((n - 1) / (hi - lo));
+  this->Last = static_cast<int>(n - 1);
+  this->LastF = static_cast<float>(n - 1);
+  this->Entries.resize(4 * n);
+  this->Tau.resize(n);
+  for (size_t i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const float v = rgb[3 * i + c];
+      this->Entries[4 * i + c] = std::isfinite(v) ? std::min(std::max(v, 0.f), 1.f) : 0.f;
+    }
+    float a = opacity[i];
+    a = std::isfinite(a) ? std::min(std::max(a, 0.f), 1.f) : 0.f;
+    this->Tau[i] = static_cast<float>(a / unitDistance);
+    this->Entries[4 * i + 3] = this->Tau[i];
+  }
+  this->NextVisible.assign(n + 1, static_cast<int>(n));
+  for (size_t i = n; i-- > 0;)
+  {
+    this->NextVisible[i] = this->Tau[i] > 0 ? static_cast<int>(i) : this->NextVisible[i + 1];
+  }
+  return true;
+}
+
+bool TransferFunction::AnyVisible(double smin, double smax) const
+{
+  if (this->Tau.empty() || std::isnan(smin) || std::isnan(smax))
+  {
+    return false;
+  }
+  const float x0 = this->Coordinate(static_cast<float>(smin));
+  const float x1 = this->Coordinate(static_cast<float>(smax));
+  // Entries that the interpolation can touch for scalars in [smin, smax], one more on each
+  // side for the rounding of the interpolated scalar.
+  const int i0 = std::max(0, static_cast<int>(std::floor(x0)) - 1);
+  const int i1 = std::min(this->Last, static_cast<int>(std::ceil(x1)) + 1);
+  return this->NextVisible[i0] <= i1;
+}
+
+} // namespace hvr

@@ -1,0 +1,70 @@
+// Transfer function table: scalar -> (r, g, b, attenuation per unit length).
+//
+// Opacity convention (the one of VTK's unstructured-grid ray integrators): the scalar
+// opacity value a(s) of the vtkVolumeProperty, divided by the ScalarOpacityUnitDistance u,
+// is an attenuation coefficient tau(s) = a(s) / u per unit of world length. A sample that
+// stands for a ray segment of world length L has opacity 1 - exp(-tau L); a homogeneous slab
+// of thickness D therefore has opacity 1 - exp(-a D / u), whatever the number of samples.
+#ifndef HvrTransferFunction_h
+#define HvrTransferFunction_h
+
+#include <vector>
+
+namespace hvr
+{
+
+class TransferFunction
+{
+public:
+  /// Build from tables sampled at n equidistant scalars over [lo, hi] (n >= 2): rgb is
+  /// 3n values in [0,1], opacity n values (clamped to [0, 1]), unitDistance > 0.
+  /// Returns false for invalid arguments (the function then maps everything to nothing).
+  bool Set(double lo, double hi, const std::vector<float>& rgb,
+    const std::vector<float>& opacity, double unitDistance);
+
+  int Size() const { return static_cast<int>(this->Tau.size()); }
+  double RangeMin() const { return this->Lo; }
+  double RangeMax() const { return this->Hi; }
+
+  /// Continuous table coordinate of a scalar, clamped to [0, n-1].
+  float Coordinate(float s) const
+  {
+    float x = (s - this->LoF) * this->ScaleF;
+    x = x < 0.f ? 0.f : x;
+    return x > this->LastF ? this->LastF : x;
+  }
+
+  /// Linear interpolation of the tables at scalar s: rgb in [0,1], tau >= 0.
+  void Lookup(float s, float& r, float& g, float& b, float& tau) const
+  {
+    const float x = this->Coordinate(s);
+    int i = static_cast<int>(x);
+    i = i >= this->Last ? this->Last - 1 : i;
+    const float f = x - static_cast<float>(i);
+    const float* e0 = &this->Entries[4 * i];
+    const float* e1 = e0 + 4;
+    r = e0[0] + f * (e1[0] - e0[0]);
+    g = e0[1] + f * (e1[1] - e0[1]);
+    b = e0[2] + f * (e1[2] - e0[2]);
+    tau = e0[3] + f * (e1[3] - e0[3]);
+  }
+
+  /// True if some scalar in [smin, smax] has non-zero opacity (exact with respect to the
+  /// interpolated table, so a culled cell never had a visible sample).
+  bool AnyVisible(double smin, double smax) const;
+
+  /// True if every scalar maps to zero opacity.
+  bool AllTransparent() const { return this->NextVisible.empty() || this->NextVisible[0] >= this->Size(); }
+
+private:
+  double Lo = 0, Hi = 1;
+  float LoF = 0, ScaleF = 1, LastF = 1;
+  int Last = 1;
+  std::vector<float> Entries; // r, g, b, tau per entry
+  std::vector<float> Tau;
+  std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
+};
+
+} // namespace hvr
+
+#endif

@@ -1,0 +1,157 @@
+#include "HvrCompositor.h"
+#include "HvrPartial.h"
+#include "HvrTransferFunction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace
+{
+struct Sample
+{
+  float r, g, b, a;
+};
+
+// Equation 1, directly over samples.
+void Direct(const std::vector<Sample>& s, float out[4])
+{
+  out[0] = out[1] = out[2] = out[3] = 0;
+  float t = 1;
+  for (const auto& x : s)
+  {
+    out[0] += t * x.a * x.r;
+    out[1] += t * x.a * x.g;
+    out[2] += t * x.a * x.b;
+    out[3] += t * x.a;
+    t *= 1 - x.a;
+  }
+}
+
+std::vector<Sample> RandomSamples(std::mt19937& rng, int n)
+{
+  std::uniform_real_distribution<float> u(0, 1);
+  std::vector<Sample> s(n);
+  for (auto& x : s)
+  {
+    x = { u(rng), u(rng), u(rng), 0.3f * u(rng) };
+  }
+  return s;
+}
+} // namespace
+
+TEST(Partials, AnySplitIntoRunsCompositesLikeTheSamples)
+{
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    const int n = 1 + trial % 40;
+    const auto samples = RandomSamples(rng, n);
+    float ref[4];
+    Direct(samples, ref);
+    // Cut into runs at random, each run a partial (eq. 2), then composite the partials in a
+    // shuffled order (the compositor sorts by First, eq. 3).
+    std::vector<hvr::Partial> partials;
+    hvr::Partial cur;
+    cur.First = 0;
+    for (int k = 0; k < n; ++k)
+    {
+      hvr::AddSample(cur, samples[k].r, samples[k].g, samples[k].b, samples[k].a);
+      cur.Last = k;
+      if (k + 1 == n || rng() % 3 == 0)
+      {
+        partials.push_back(cur);
+        cur = hvr::Partial();
+        cur.First = k + 1;
+      }
+    }
+    std::shuffle(partials.begin(), partials.end(), rng);
+    float acc[4] = { 0, 0, 0, 0 };
+    EXPECT_EQ(hvr::CompositePixel(partials.data(), partials.data() + partials.size(), acc), 0);
+    for (int c = 0; c < 4; ++c)
+    {
+      EXPECT_NEAR(acc[c], ref[c], 1e-5f);
+    }
+  }
+}
+
+TEST(Partials, ConcatenateIsAssociativeAndIs24Bytes)
+{
+  static_assert(sizeof(hvr::Partial) == 24, "");
+  hvr::Partial a{ 0.1f, 0.2f, 0.3f, 0.4f, 0, 3 }, b{ 0.2f, 0.1f, 0.0f, 0.5f, 4, 9 },
+    c{ 0.05f, 0.05f, 0.3f, 0.6f, 10, 12 };
+  const hvr::Partial l = hvr::Concatenate(hvr::Concatenate(a, b), c);
+  const hvr::Partial r = hvr::Concatenate(a, hvr::Concatenate(b, c));
+  EXPECT_NEAR(l.R, r.R, 1e-7f);
+  EXPECT_NEAR(l.A, r.A, 1e-7f);
+  EXPECT_EQ(l.First, 0);
+  EXPECT_EQ(l.Last, 12);
+}
+
+TEST(Partials, OverlappingRunsAreReported)
+{
+  hvr::Partial p[2] = { { 0, 0, 0, 0.5f, 0, 5 }, { 0, 0, 0, 0.5f, 5, 7 } };
+  float acc[4] = { 0, 0, 0, 0 };
+  EXPECT_EQ(hvr::CompositePixel(p, p + 2, acc), 1);
+}
+
+TEST(Partials, CompositeImageFromCSR)
+{
+  hvr::PartialImage img;
+  img.Clear(2, 1);
+  img.Partials = { { 0.5f, 0, 0, 0.5f, 10, 20 }, { 0, 0.25f, 0, 0.25f, 0, 9 } };
+  img.Offsets = { 0, 2, 2 };
+  std::vector<float> rgba;
+  hvr::CompositeStats st;
+  hvr::CompositePartials(img, hvr::SequentialFor(), rgba, st);
+  ASSERT_EQ(rgba.size(), 8u);
+  // Front partial is the one starting at 0.
+  EXPECT_NEAR(rgba[0], 0.75f * 0.5f, 1e-6f);
+  EXPECT_NEAR(rgba[1], 0.25f, 1e-6f);
+  EXPECT_NEAR(rgba[3], 0.25f + 0.75f * 0.5f, 1e-6f);
+  EXPECT_EQ(rgba[7], 0.f);
+}
+
+TEST(OpacityCorrection, SlabOpacityIndependentOfSampleCount)
+{
+  // tau = a / u; a slab of thickness D sampled with n samples of length D/n each.
+  const float a = 0.7f, u = 0.5f, D = 1.3f;
+  hvr::TransferFunction tf;
+  ASSERT_TRUE(tf.Set(0, 1, std::vector<float>(6, 1.f), std::vector<float>(2, a), u));
+  const float exact = 1.f - std::exp(-a / u * D);
+  for (int n : { 1, 7, 100, 1000, 10000 })
+  {
+    hvr::Partial p;
+    for (int k = 0; k < n; ++k)
+    {
+      float r, g, b, tau;
+      tf.Lookup(0.5f, r, g, b, tau);
+      hvr::AddSample(p, r, g, b, 1.f - std::exp(-tau * D / n));
+    }
+    EXPECT_NEAR(p.A, exact, 2e-4f) << n;
+    EXPECT_NEAR(p.R, exact, 2e-4f) << n;
+  }
+}
+
+TEST(TransferFunction, CullingIsExactForTheInterpolatedTable)
+{
+  // Opacity zero on [0, 0.5], ramps up after: table of 11 entries over [0, 1].
+  std::vector<float> op(11, 0.f), rgb(33, 1.f);
+  for (int i = 6; i < 11; ++i)
+  {
+    op[i] = 0.1f * (i - 5);
+  }
+  hvr::TransferFunction tf;
+  ASSERT_TRUE(tf.Set(0, 1, rgb, op, 1.0));
+  EXPECT_FALSE(tf.AnyVisible(0.0, 0.3));
+  EXPECT_TRUE(tf.AnyVisible(0.0, 0.7));
+  EXPECT_TRUE(tf.AnyVisible(0.9, 1.0));
+  EXPECT_TRUE(tf.AnyVisible(2.0, 3.0)); // clamped to the last entry
+  EXPECT_FALSE(tf.AnyVisible(-5.0, -1.0));
+  float r, g, b, tau;
+  tf.Lookup(0.55f, r, g, b, tau);
+  EXPECT_NEAR(tau, 0.05f, 1e-6f);
+  hvr::TransferFunction bad;
+  EXPECT_FALSE(bad.Set(0, 1, rgb, op, 0.0)); // zero unit distance
+}
