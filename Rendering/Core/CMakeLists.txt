@@ -6,6 +6,7 @@ set(_hvr_core_sources
   HvrParallel.cxx
   HvrPredicates.cxx
   HvrSampler.cxx
+  HvrStatsReport.cxx
   HvrTetrahedralize.cxx
   HvrTransferFunction.cxx
   HvrView.cxx)

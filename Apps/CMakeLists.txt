@@ -1,0 +1,14 @@
+add_library(HybridVolumePresets STATIC HvrColorMap.cxx)
+set_target_properties(HybridVolumePresets PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(HybridVolumePresets PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(HybridVolumePresets PUBLIC VTK::RenderingCore VTK::CommonDataModel
+  PRIVATE VTK::jsoncpp)
+
+add_executable(hybrid-render hybrid-render.cxx)
+target_link_libraries(hybrid-render PRIVATE
+  HybridVolume::Rendering HybridVolume::Filters HybridVolumePresets
+  VTK::IOLegacy VTK::IOXML VTK::IOParallelXML VTK::IOImage VTK::RenderingOpenGL2
+  VTK::RenderingVolumeOpenGL2 VTK::RenderingUI VTK::InteractionStyle)
+vtk_module_autoinit(TARGETS hybrid-render MODULES VTK::RenderingOpenGL2
+  VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingUI)
+install(TARGETS hybrid-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

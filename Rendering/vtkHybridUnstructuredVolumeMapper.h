@@ -1,0 +1,179 @@
+/**
+ * @class   vtkHybridUnstructuredVolumeMapper
+ * @brief   Many-core ray-casting volume mapper for unstructured (tetrahedral) meshes.
+ *
+ * Samples the mesh along every pixel ray at SamplesPerRay equidistant view depths spanning
+ * the depth range of the visible cells, composites the samples front to back through the
+ * vtkVolumeProperty's colour (RGB or gray) and scalar-opacity functions, and blends the image
+ * over what the renderer has already drawn, stopping rays at opaque geometry
+ * (IntermixIntersectingGeometry). Cells are first assessed against the camera: those outside
+ * the view frustum, and those whose scalar range maps to zero opacity, are skipped.
+ *
+ * Sampling is object order (cells are rasterized into per-pixel runs, in parallel over screen
+ * tiles with vtkSMPTools) and runs of consecutive samples are squeezed into 24-byte partial
+ * composites (colour, opacity, first and last sample), which are composited by depth (the
+ * method of Binyahib and Childs, "Scalable Ray-Casted Volume Rendering"). Sample storage is
+ * bounded per thread (TileSize^2 x ChunkDepth runs), independent of SamplesPerRay.
+ *
+ * Exactness:
+ * - The scalar is interpolated linearly in world space inside each tetrahedron (so it is
+ *   perspective correct).
+ * - Opacity follows VTK's unstructured-grid ray integrators: the scalar opacity value a is
+ *   an attenuation per ScalarOpacityUnitDistance u, so a sample standing for a ray segment
+ *   of world length L has opacity 1 - exp(-a L / u); a homogeneous slab of thickness D gets
+ *   1 - exp(-a D / u) whatever the number of samples.
+ * - A sample lying exactly on a face (edge, vertex) shared by several cells is taken by
+ *   exactly one of them (exact predicates with symbolic perturbation, independent of point
+ *   numbering): no seams, gaps or double counting.
+ *
+ * Cells: tetrahedra natively; hexahedra and voxels (12 tets around a centre point), wedges (3)
+ * and pyramids (2) are split so that neighbours agree on shared faces. 0D-2D cells are ignored
+ * with one warning; other 3D types are skipped with a warning. Cells with point ids out of
+ * range, non-finite coordinates or scalars, or zero volume are skipped and counted.
+ *
+ * Scalars: one component, point or cell data, chosen as usual with ScalarMode and
+ * SelectScalarArray. The camera's position, focal point, view up, view angle, parallel
+ * projection/scale and clipping range are honoured (not window centre, view shear or
+ * off-axis projection). The camera may be inside the mesh: rays start at the near plane.
+ *
+ * Threads: NumberOfThreads (0 = all). If the vtkSMPTools backend is the default Sequential
+ * one and VTK_SMP_BACKEND_IN_USE is not set, the mapper runs its loops on the STDThread
+ * backend (TBB where VTK has it) for the duration of a render; a backend the user chose
+ * (environment variable or vtkSMPTools::SetBackend to a parallel backend) is kept.
+ *
+ * Every render records statistics (GetLastFrameStatistics: JSON with the per-phase times,
+ * cell counts, samples, partials and peak sample storage).
+ *
+ * @sa vtkUnstructuredGridVolumeRayCastMapper vtkProjectedTetrahedraMapper
+ */
+
+#ifndef vtkHybridUnstructuredVolumeMapper_h
+#define vtkHybridUnstructuredVolumeMapper_h
+
+#include "HybridVolumeRenderingModule.h" // For export macro
+#include "vtkUnstructuredGridVolumeMapper.h"
+
+#include <memory> // For std::unique_ptr
+
+class vtkFloatArray;
+
+class HYBRIDVOLUMERENDERING_EXPORT vtkHybridUnstructuredVolumeMapper
+  : public vtkUnstructuredGridVolumeMapper
+{
+public:
+  static vtkHybridUnstructuredVolumeMapper* New();
+  vtkTypeMacro(vtkHybridUnstructuredVolumeMapper, vtkUnstructuredGridVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Number of samples along every ray, spread evenly over the view-depth range of the
+   * visible cells. Default 512: about one sample per pixel footprint across a mesh that fills
+   * a 512-1024 pixel view, which keeps a 1M-cell frame interactive on a few cores while the
+   * opacity stays exact for homogeneous regions; the paper's benchmarks use 1000.
+   * Range [1, 1000000].
+   */
+  vtkSetClampMacro(SamplesPerRay, int, 1, 1000000);
+  vtkGetMacro(SamplesPerRay, int);
+  ///@}
+
+  ///@{
+  /**
+   * A ray stops once its accumulated opacity reaches this value (early ray termination).
+   * Default 0.999 (the skipped contribution is at most 1/1000 of full intensity); 1 disables
+   * it. Range [0, 1].
+   */
+  vtkSetClampMacro(EarlyRayTerminationOpacity, double, 0.0, 1.0);
+  vtkGetMacro(EarlyRayTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /**
+   * Threads for the sampler and compositor. Default 0: as many as vtkSMPTools offers
+   * (VTK_SMP_MAX_THREADS or the hardware). Range [0, 1024].
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /**
+   * Stop rays at the depth of opaque geometry already rendered (reads the z-buffer).
+   * Default on.
+   */
+  vtkSetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkBooleanMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Entries of the transfer-function tables (colour and opacity are sampled at this many
+   * equidistant scalars over the data range and interpolated linearly). Default 4096,
+   * range [2, 1048576].
+   */
+  vtkSetClampMacro(TransferFunctionTableSize, int, 2, 1048576);
+  vtkGetMacro(TransferFunctionTableSize, int);
+  ///@}
+
+  ///@{
+  /**
+   * Screen tile edge (pixels) and depth chunk (samples) of the sampler's bricks; sample
+   * storage per thread is bounded by TileSize^2 x ChunkDepth runs. Defaults 32 and 128.
+   */
+  vtkSetClampMacro(TileSize, int, 4, 256);
+  vtkGetMacro(TileSize, int);
+  vtkSetClampMacro(ChunkDepth, int, 1, 65536);
+  vtkGetMacro(ChunkDepth, int);
+  ///@}
+
+  /**
+   * Statistics of the last render as a JSON object: total_seconds, phases (name ->
+   * seconds), prepare_seconds (input conversion, only when the input changed), cells
+   * {total, culled_frustum, culled_opacity, invalid, visible, sampled}, samples, partials,
+   * peak_sample_bytes, image [W, H], samples_per_ray, threads, smp_backend.
+   */
+  const char* GetLastFrameStatistics();
+
+  ///@{
+  /** Scalar summaries of the last render. */
+  double GetLastFrameSeconds();
+  vtkIdType GetLastNumberOfSamples();
+  vtkIdType GetLastNumberOfPartials();
+  ///@}
+
+  /**
+   * Copies the last rendered image (before blending into the window): premultiplied RGBA
+   * floats, 4 components, W x H tuples, row 0 at the bottom of the viewport.
+   */
+  void GetLastImage(vtkFloatArray* out);
+
+  /**
+   * Human-readable table of the last render's phases and counters.
+   */
+  const char* GetLastFrameStatisticsTable();
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow*) override;
+
+protected:
+  vtkHybridUnstructuredVolumeMapper();
+  ~vtkHybridUnstructuredVolumeMapper() override;
+
+  int SamplesPerRay = 512;
+  double EarlyRayTerminationOpacity = 0.999;
+  int NumberOfThreads = 0;
+  vtkTypeBool IntermixIntersectingGeometry = 1;
+  int TransferFunctionTableSize = 4096;
+  int TileSize = 32;
+  int ChunkDepth = 128;
+
+private:
+  vtkHybridUnstructuredVolumeMapper(const vtkHybridUnstructuredVolumeMapper&) = delete;
+  void operator=(const vtkHybridUnstructuredVolumeMapper&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+
+#endif
