@@ -9,6 +9,7 @@
 #include "vtkDataArray.h"
 #include "vtkEnzoLikeSource.h"
 #include "vtkNew.h"
+#include "vtkOpenGLProjectedTetrahedraMapper.h"
 #include "vtkPNGWriter.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -16,7 +17,9 @@
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridLinearRayIntegrator.h"
 #include "vtkUnstructuredGridReader.h"
+#include "vtkUnstructuredGridVolumeRayCastMapper.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 #include "vtkWindowToImageFilter.h"
@@ -58,6 +61,10 @@ Image and sampling:
   --background r,g,b (default 0,0,0)
 Output:
   --output FILE.png  --stats FILE.json  --frames N (render N frames, report the last; default 1)
+Comparison (benchmarks):
+  --mapper hybrid|bunyk|projected-tetra   render with this mapper instead (default hybrid): VTK's
+                                          vtkUnstructuredGridVolumeRayCastMapper (Bunyk, linear
+                                          ray integrator) or vtkProjectedTetrahedraMapper
 )";
 
 [[noreturn]] void Fail(const std::string& msg, int code = 2)
@@ -123,7 +130,7 @@ int main(int argc, char* argv[])
   const std::vector<std::string> valued = { "--dataset", "--cells", "--seed", "--input", "--array",
     "--tf", "--colormap", "--unit-distance", "--camera", "--camera-position", "--focal-point",
     "--view-up", "--view-angle", "--parallel-scale", "--size", "--samples", "--threads",
-    "--termination", "--background", "--output", "--stats", "--frames" };
+    "--termination", "--background", "--output", "--stats", "--frames", "--mapper" };
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -342,23 +349,45 @@ int main(int argc, char* argv[])
   property->SetInterpolationTypeToLinear();
 
   // --- Mapper, volume, renderer.
+  const std::string mapperName = has("--mapper") ? opt["--mapper"] : "hybrid";
+  if (mapperName != "hybrid" && mapperName != "bunyk" && mapperName != "projected-tetra")
+  {
+    Fail("--mapper: unknown mapper '" + mapperName + "' (hybrid, bunyk, projected-tetra)");
+  }
   vtkNew<vtkHybridUnstructuredVolumeMapper> mapper;
-  mapper->SetInputData(grid);
+  vtkSmartPointer<vtkUnstructuredGridVolumeMapper> used = mapper.Get();
+  if (mapperName == "bunyk")
+  {
+    auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
+    m->SetRayIntegrator(vtkSmartPointer<vtkUnstructuredGridLinearRayIntegrator>::New());
+    m->AutoAdjustSampleDistancesOff();
+    m->SetImageSampleDistance(1.0);
+    if (threads > 0)
+    {
+      m->SetNumberOfThreads(threads);
+    }
+    used = m;
+  }
+  else if (mapperName == "projected-tetra")
+  {
+    used = vtkSmartPointer<vtkOpenGLProjectedTetrahedraMapper>::New();
+  }
+  used->SetInputData(grid);
   if (has("--array"))
   {
-    mapper->SetScalarMode(cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
-                                   : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
-    mapper->SelectScalarArray(opt["--array"].c_str());
+    used->SetScalarMode(cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+                                 : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+    used->SelectScalarArray(opt["--array"].c_str());
   }
   else
   {
-    mapper->SetScalarMode(cellData ? VTK_SCALAR_MODE_USE_CELL_DATA : VTK_SCALAR_MODE_USE_POINT_DATA);
+    used->SetScalarMode(cellData ? VTK_SCALAR_MODE_USE_CELL_DATA : VTK_SCALAR_MODE_USE_POINT_DATA);
   }
   mapper->SetSamplesPerRay(samples);
   mapper->SetNumberOfThreads(threads);
   mapper->SetEarlyRayTerminationOpacity(termination);
   vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
+  volume->SetMapper(used);
   volume->SetProperty(property);
   vtkNew<vtkRenderer> renderer;
   renderer->AddVolume(volume);
@@ -424,10 +453,22 @@ int main(int argc, char* argv[])
     window->Render();
     renderSeconds = Now() - t0;
   }
-  const std::string statsJSON = mapper->GetLastFrameStatistics();
-  if (statsJSON.empty())
+  std::string statsJSON;
+  if (mapperName == "hybrid")
   {
-    Fail("rendering failed (see the messages above)", 1);
+    statsJSON = mapper->GetLastFrameStatistics();
+    if (statsJSON.empty())
+    {
+      Fail("rendering failed (see the messages above)", 1);
+    }
+  }
+  else
+  {
+    // VTK's mappers report no phases: the frame is the window render.
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "{\n  \"total_seconds\": %.9g,\n  \"image\": [%d, %d]\n}\n",
+      0.0, width, height);
+    statsJSON = buf;
   }
 
   if (has("--output"))
@@ -451,7 +492,14 @@ int main(int argc, char* argv[])
     datasetName.c_str(), static_cast<long long>(grid->GetNumberOfCells()), width, height, samples,
     tfName.c_str(), cameraName.c_str());
   std::printf("load (apart from the frame): %.4f s\n", loadSeconds);
-  std::printf("%s", mapper->GetLastFrameStatisticsTable());
+  if (mapperName == "hybrid")
+  {
+    std::printf("%s", mapper->GetLastFrameStatisticsTable());
+  }
+  else
+  {
+    std::printf("mapper %s: frame = window render below\n", mapperName.c_str());
+  }
   std::printf("window render (wall, incl. OpenGL): %.4f s\n", renderSeconds);
 
   if (has("--stats"))
@@ -460,10 +508,10 @@ int main(int argc, char* argv[])
     const size_t close = json.rfind('}');
     char extra[512];
     std::snprintf(extra, sizeof(extra),
-      ",\n  \"load_seconds\": %.9g,\n  \"render_window_seconds\": %.9g,\n  \"dataset\": \"%s\",\n"
+      ",\n  \"load_seconds\": %.9g,\n  \"render_window_seconds\": %.9g,\n  \"mapper\": \"%s\",\n  \"dataset\": \"%s\",\n"
       "  \"input_cells\": %lld,\n  \"transfer_function\": \"%s\",\n  \"camera\": \"%s\",\n"
       "  \"unit_distance\": %.9g\n",
-      loadSeconds, renderSeconds, has("--dataset") ? "enzo" : "file",
+      loadSeconds, renderSeconds, mapperName.c_str(), has("--dataset") ? "enzo" : "file",
       static_cast<long long>(grid->GetNumberOfCells()), has("--colormap") ? "colormap" : tfName.c_str(),
       cameraName.c_str(), unit);
     // Drop the closing newline before '}' and append our members.
