@@ -153,7 +153,7 @@ bool ApplyOpacityPreset(const std::string& name, const double range[2],
   color->AddRGBPoint(at(1.0), 0.988, 1.0, 0.643);
   opacity->RemoveAllPoints();
   opacity->AddPoint(at(0.0), 0.0);
-  opacity->AddPoint(at(0.25), 0.0);
+  opacity->AddPoint(at(0.1), 0.0);
   opacity->AddPoint(at(1.0), peak);
   return true;
 }

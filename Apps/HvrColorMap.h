@@ -31,7 +31,7 @@ void ApplyColorMap(const ColorMap& map, const double range[2], vtkColorTransferF
   vtkPiecewiseFunction* opacity);
 
 /// The paper's five transfer-function opacities (Figure 5): most-dense, dense, medium, light,
-/// most-light. Colour: an inferno-like ramp over the range; opacity 0 on the lowest quarter of
+/// most-light. Colour: an inferno-like ramp over the range; opacity 0 on the lowest tenth of
 /// the range, then a linear ramp to a peak of 1, 0.6, 0.3, 0.12 or 0.05 at the maximum.
 bool ApplyOpacityPreset(const std::string& name, const double range[2],
   vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity);

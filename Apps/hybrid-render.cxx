@@ -477,6 +477,7 @@ int main(int argc, char* argv[])
     grab->SetInput(window);
     grab->SetInputBufferTypeToRGB();
     grab->ReadFrontBufferOff();
+    grab->ShouldRerenderOff(); // keep the stats of the timed frame
     grab->Update();
     vtkNew<vtkPNGWriter> writer;
     writer->SetFileName(opt["--output"].c_str());

@@ -10,7 +10,6 @@
       </Documentation>
       <IdTypeVectorProperty name="NumberOfCells" command="SetNumberOfCells"
         number_of_elements="1" default_values="1000000">
-        <IdTypeRangeDomain name="range" min="6" max="2000000000" />
         <Documentation>Approximate number of tetrahedra over all pieces.</Documentation>
       </IdTypeVectorProperty>
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="0">

@@ -510,7 +510,9 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     int size[2] = { width, height };
     int origin[2] = { 0, 0 };
-    in.Display->RenderTexture(vol, ren, size, size, size, origin, -1.0f, in.Image.data());
+    // Drawn at the near plane: occlusion by opaque geometry is already in the image (the rays
+    // stopped at the z-buffer), so the quad must not be depth-tested against it.
+    in.Display->RenderTexture(vol, ren, size, size, size, origin, 1e-6f, in.Image.data());
   }
   in.DrawSeconds = Now() - tDraw;
   in.FrameSeconds = Now() - tStart - in.PrepareSeconds;

@@ -1,2 +1,53 @@
 add_subdirectory(Core)
 add_subdirectory(Cxx)
+
+# ---- The ParaView plugin: loads in pvbatch and in the GUI.
+set(_hvr_plugin "$<TARGET_FILE:HybridVolume>")
+find_program(PVBATCH_EXECUTABLE pvbatch)
+find_program(PARAVIEW_EXECUTABLE paraview)
+find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+if (PVBATCH_EXECUTABLE)
+  add_test(NAME HybridVolume.PluginLoad.pvbatch
+    COMMAND "${PVBATCH_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginLoad.py" "${_hvr_plugin}")
+  set_tests_properties(HybridVolume.PluginLoad.pvbatch PROPERTIES LABELS plugin
+    PASS_REGULAR_EXPRESSION "TestPluginLoad: ok" TIMEOUT 300)
+endif ()
+if (PARAVIEW_EXECUTABLE)
+  add_test(NAME HybridVolume.PluginLoad.GUI
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/gui-marker.txt")
+  set_tests_properties(HybridVolume.PluginLoad.GUI PROPERTIES LABELS plugin TIMEOUT 400)
+endif ()
+
+# ---- hybrid-render, the command-line program.
+set(_hvr_cli "$<TARGET_FILE:hybrid-render>")
+set(_hvr_out "${CMAKE_CURRENT_BINARY_DIR}/cli")
+file(MAKE_DIRECTORY "${_hvr_out}")
+add_test(NAME HybridVolume.CLI.Help COMMAND hybrid-render --help)
+set_tests_properties(HybridVolume.CLI.Help PROPERTIES PASS_REGULAR_EXPRESSION "--dataset enzo")
+foreach (_bad
+    "UnknownFlag|--bogus|unknown option"
+    "NoData|--size;10x10|exactly one of --dataset"
+    "BadSize|--dataset;enzo;--size;10by10|expected WxH"
+    "BadSamples|--dataset;enzo;--samples;0|must be an integer"
+    "BadPreset|--dataset;enzo;--tf;opaque|unknown preset"
+    "BadCamera|--dataset;enzo;--camera;sideways|unknown preset"
+    "MissingFile|--input;/nonexistent/mesh.vtu|cannot open input file"
+    "BadExtension|--input;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt|unsupported file type"
+    "BadVector|--dataset;enzo;--camera-position;1,2;--focal-point;0,0,0|expected 3")
+  string(REPLACE "|" ";" _parts "${_bad}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _regex)
+  list(REMOVE_AT _parts 0 -1)
+  add_test(NAME HybridVolume.CLI.${_name} COMMAND hybrid-render ${_parts})
+  # Bad input: a clear message on stderr and a non-zero exit (WILL_FAIL inverts the exit code).
+  set_tests_properties(HybridVolume.CLI.${_name} PROPERTIES WILL_FAIL ON LABELS cli)
+  add_test(NAME HybridVolume.CLI.${_name}.Message COMMAND hybrid-render ${_parts})
+  set_tests_properties(HybridVolume.CLI.${_name}.Message PROPERTIES
+    PASS_REGULAR_EXPRESSION "${_regex}" LABELS cli)
+endforeach ()
+add_test(NAME HybridVolume.CLI.Render
+  COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DOUT=${_hvr_out}
+    -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLI.cmake")
+set_tests_properties(HybridVolume.CLI.Render PROPERTIES LABELS cli TIMEOUT 600)

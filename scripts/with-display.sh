@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Runs a command with an X display: Debian's ParaView/VTK is GLX only, so without DISPLAY
+# the command runs under Xvfb (xvfb-run -a).
+set -euo pipefail
+if [ -n "${DISPLAY:-}" ]; then
+  exec "$@"
+fi
+exec xvfb-run -a -s "-screen 0 1280x1024x24" "$@"
