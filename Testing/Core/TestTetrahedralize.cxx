@@ -100,3 +100,42 @@ TEST(Tetrahedralize, WedgesAndPyramidsMatchOnSharedQuads)
   // the pyramids' 4 slanted triangles each (8).
   CheckConforming(m, 8 + 8);
 }
+
+TEST(Tetrahedralize, VoxelsMatchHexahedraAndEachOther)
+{
+  // Two voxels side by side (VTK voxel point order) and a hexahedron on top: every face they
+  // share must be cut the same way.
+  std::vector<double> pts;
+  auto id = [](int i, int j, int k) { return static_cast<int64_t>((k * 2 + j) * 3 + i); };
+  for (int k = 0; k < 3; ++k)
+  {
+    for (int j = 0; j < 2; ++j)
+    {
+      for (int i = 0; i < 3; ++i)
+      {
+        pts.insert(pts.end(), { double(i), double(j), double(k) });
+      }
+    }
+  }
+  hvr::Tetrahedralizer s(pts.data(), static_cast<int64_t>(pts.size() / 3), nullptr);
+  hvrtest::OwnedMesh m;
+  for (int i = 0; i < 2; ++i)
+  {
+    const int64_t vox[8] = { id(i, 0, 0), id(i + 1, 0, 0), id(i, 1, 0), id(i + 1, 1, 0),
+      id(i, 0, 1), id(i + 1, 0, 1), id(i, 1, 1), id(i + 1, 1, 1) };
+    EXPECT_EQ(s.Split(hvr::Voxel, vox, m.Tets), 12);
+  }
+  const int64_t hex[8] = { id(0, 0, 1), id(1, 0, 1), id(1, 1, 1), id(0, 1, 1), id(0, 0, 2),
+    id(1, 0, 2), id(1, 1, 2), id(0, 1, 2) };
+  EXPECT_EQ(s.Split(hvr::Hexahedron, hex, m.Tets), 12);
+  m.Points = pts;
+  m.Points.insert(m.Points.end(), s.ExtraPoints.begin(), s.ExtraPoints.end());
+  double vol = 0;
+  for (size_t t = 0; t < m.Tets.size() / 4; ++t)
+  {
+    vol += TetVolume(m.Points, &m.Tets[4 * t]);
+  }
+  EXPECT_NEAR(vol, 3.0, 1e-12);
+  // Boundary of the L-shaped union of three unit cubes: 14 unit squares, 2 triangles each.
+  CheckConforming(m, 14 * 2);
+}
