@@ -2,14 +2,17 @@
 # compositor, camera/screen mapping, exact predicates, cell splitting.
 set(_hvr_core_sources
   HvrCompositor.cxx
+  HvrDistributed.cxx
   HvrFrame.cxx
   HvrParallel.cxx
   HvrPredicates.cxx
   HvrSampler.cxx
   HvrStatsReport.cxx
   HvrTetrahedralize.cxx
+  HvrTiles.cxx
   HvrTransferFunction.cxx
-  HvrView.cxx)
+  HvrView.cxx
+  HvrWire.cxx)
 
 add_library(HybridVolumeCore STATIC ${_hvr_core_sources})
 add_library(HybridVolume::Core ALIAS HybridVolumeCore)

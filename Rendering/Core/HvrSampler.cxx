@@ -687,7 +687,16 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
     int tx0, tx1, ty0, ty1;
     int64_t c0, c1;
   };
+  const std::vector<uint8_t>* cellMask = options.CellMask;
+  if (cellMask && cellMask->size() != this->Records.size())
+  {
+    cellMask = nullptr; // a mask for another frame: ignore rather than read out of bounds
+  }
   auto rangeOf = [&](const CellRecord& r, Range& g) {
+    if (cellMask && !(*cellMask)[&r - this->Records.data()])
+    {
+      return false;
+    }
     const int64_t k0 = depth.FirstAtOrAfter(r.ZMin);
     const int64_t k1 = depth.LastAtOrBefore(r.ZMax);
     if (k1 < k0)
@@ -763,6 +772,12 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
     cellTouched[i].store(0, std::memory_order_relaxed);
   }
   ScratchPool pool;
+  const int blocksX = (view.Width() + T - 1) / T;
+  const std::vector<uint8_t>* tileMask = options.TileMask;
+  if (tileMask && (reg.X0 % T != 0 || reg.Y0 % T != 0))
+  {
+    tileMask = nullptr; // blocks only line up with tiles when the region is block aligned
+  }
   const float termination = options.TerminationOpacity;
   const double* viewPts = this->ViewPoints.data();
 
@@ -771,6 +786,16 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
     for (int64_t tile = tb; tile < te; ++tile)
     {
       const int tx = static_cast<int>(tile % tilesX), ty = static_cast<int>(tile / tilesX);
+      if (tileMask)
+      {
+        // The mask is over the image's blocks; this tile is block (bx, by).
+        const int bx = (reg.X0 + tx * T) / T, by = (reg.Y0 + ty * T) / T;
+        const size_t b = static_cast<size_t>(by) * blocksX + bx;
+        if (b >= tileMask->size() || !(*tileMask)[b])
+        {
+          continue;
+        }
+      }
       const int64_t firstBin = binIndex(tx, ty, 0);
       if (offsets[firstBin] == offsets[firstBin + chunks])
       {

@@ -48,6 +48,12 @@ struct SamplerOptions
   int ChunkDepth = 128; ///< samples per depth chunk
   /// Optional W x H view depths beyond which a ray takes no sample (opaque geometry).
   const float* DepthLimit = nullptr;
+  /// Optional, one byte per visible cell of the last Assess() (VisibleCells() order): only
+  /// cells with a non-zero byte are sampled (the small cells of the hybrid scheme).
+  const std::vector<uint8_t>* CellMask = nullptr;
+  /// Optional, one byte per TileSize block of the image (row-major over the whole image):
+  /// only blocks with a non-zero byte are sampled (the tiles this rank owns).
+  const std::vector<uint8_t>* TileMask = nullptr;
 };
 
 struct AssessStats
@@ -100,6 +106,16 @@ public:
 
   /// Visible cell ids from the last Assess().
   const std::vector<int64_t>& VisibleCells() const { return this->Cells; }
+
+  /// Inclusive pixel bounds (clipped to the region) of visible cell i.
+  void CellBounds(int64_t i, int& x0, int& y0, int& x1, int& y1) const
+  {
+    const CellRecord& r = this->Records[i];
+    x0 = r.X0;
+    y0 = r.Y0;
+    x1 = r.X1;
+    y1 = r.Y1;
+  }
 
   /// Samples a visible cell would cover per ray-and-depth footprint estimate: screen
   /// bounding-box pixels x depth samples (used to classify small/large cells).

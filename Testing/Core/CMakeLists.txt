@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 add_executable(HybridVolumeCoreTests
+  TestDistributed.cxx
   TestPartials.cxx
   TestPredicates.cxx
   TestSampler.cxx
