@@ -9,6 +9,9 @@
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkMath.h"
+#include "vtkMPICommunicator.h"
+#include "vtkMPIController.h"
+#include "vtkMultiProcessController.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -24,6 +27,7 @@
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
+#include "HvrDistributed.h"
 #include "HvrFrame.h"
 #include "HvrStatsReport.h"
 #include "HvrTetrahedralize.h"
@@ -77,7 +81,161 @@ std::string ChooseBackend()
   return current;
 #endif
 }
+// hvr::Communicator on a vtkMultiProcessController. Direct send uses non-blocking MPI sends
+// when the controller is a vtkMPIController; other controllers exchange pair by pair in a
+// fixed global order of pairs (deadlock-free with blocking sends).
+class ControllerComm : public hvr::Communicator
+{
+public:
+  explicit ControllerComm(vtkMultiProcessController* c)
+    : C(c)
+  {
+  }
+  int Rank() const override { return this->C->GetLocalProcessId(); }
+  int Size() const override { return this->C->GetNumberOfProcesses(); }
+  void AllReduce(double* v, int n, hvr::ReduceOp op) override
+  {
+    std::vector<double> out(n);
+    const int o = op == hvr::ReduceOp::Min ? vtkCommunicator::MIN_OP
+                                          : (op == hvr::ReduceOp::Max ? vtkCommunicator::MAX_OP
+                                                                     : vtkCommunicator::SUM_OP);
+    this->C->AllReduce(v, out.data(), n, o);
+    std::copy(out.begin(), out.end(), v);
+  }
+  bool Exchange(const std::vector<std::vector<uint8_t>>& out,
+    std::vector<std::vector<uint8_t>>& in, std::string& error) override
+  {
+    const int n = this->Size(), me = this->Rank();
+    std::vector<vtkIdType> mine(n), all(static_cast<size_t>(n) * n);
+    for (int d = 0; d < n; ++d)
+    {
+      mine[d] = static_cast<vtkIdType>(out[d].size());
+    }
+    this->C->AllGather(mine.data(), all.data(), n);
+    in.assign(n, {});
+    for (int s = 0; s < n; ++s)
+    {
+      in[s].resize(static_cast<size_t>(all[static_cast<size_t>(s) * n + me]));
+    }
+    in[me] = out[me];
+    bool ok = true;
+    vtkMPICommunicator* mpi = vtkMPICommunicator::SafeDownCast(this->C->GetCommunicator());
+    if (mpi)
+    {
+      std::vector<vtkMPICommunicator::Request> req(n);
+      int nreq = 0;
+      for (int d = 0; d < n; ++d)
+      {
+        if (d != me && !out[d].empty())
+        {
+          if (out[d].size() > static_cast<size_t>(VTK_INT_MAX))
+          {
+            error = "message larger than 2 GiB";
+            ok = false;
+            continue;
+          }
+          mpi->NoBlockSend(reinterpret_cast<const char*>(out[d].data()),
+            static_cast<int>(out[d].size()), d, Tag, req[nreq++]);
+        }
+      }
+      for (int s = 0; s < n; ++s)
+      {
+        if (s != me && !in[s].empty())
+        {
+          ok = this->C->Receive(reinterpret_cast<char*>(in[s].data()),
+                 static_cast<vtkIdType>(in[s].size()), s, Tag) != 0 && ok;
+        }
+      }
+      if (nreq)
+      {
+        mpi->WaitAll(nreq, req.data());
+      }
+    }
+    else
+    {
+      for (int a = 0; a < n; ++a)
+      {
+        for (int b = a + 1; b < n; ++b)
+        {
+          if (me != a && me != b)
+          {
+            continue;
+          }
+          const int other = me == a ? b : a;
+          auto send = [&]() {
+            if (!out[other].empty())
+            {
+              this->C->Send(reinterpret_cast<const char*>(out[other].data()),
+                static_cast<vtkIdType>(out[other].size()), other, Tag);
+            }
+          };
+          auto recv = [&]() {
+            if (!in[other].empty())
+            {
+              ok = this->C->Receive(reinterpret_cast<char*>(in[other].data()),
+                     static_cast<vtkIdType>(in[other].size()), other, Tag) != 0 && ok;
+            }
+          };
+          if (me == a)
+          {
+            send();
+            recv();
+          }
+          else
+          {
+            recv();
+            send();
+          }
+        }
+      }
+    }
+    if (!ok && error.empty())
+    {
+      error = "a receive failed";
+    }
+    return ok;
+  }
+  void Gather(const std::vector<uint8_t>& mine, std::vector<std::vector<uint8_t>>& all,
+    int root) override
+  {
+    const int n = this->Size(), me = this->Rank();
+    vtkIdType len = static_cast<vtkIdType>(mine.size());
+    std::vector<vtkIdType> lens(n), offs(n, 0);
+    this->C->AllGather(&len, lens.data(), 1);
+    vtkIdType total = 0;
+    for (int s = 0; s < n; ++s)
+    {
+      offs[s] = total;
+      total += lens[s];
+    }
+    std::vector<char> buf(static_cast<size_t>(std::max<vtkIdType>(total, 1)));
+    const char* send = mine.empty() ? buf.data() : reinterpret_cast<const char*>(mine.data());
+    if (root < 0)
+    {
+      this->C->AllGatherV(send, buf.data(), len, lens.data(), offs.data());
+    }
+    else
+    {
+      this->C->GatherV(send, buf.data(), len, lens.data(), offs.data(), root);
+    }
+    all.clear();
+    if (root < 0 || root == me)
+    {
+      all.resize(n);
+      for (int s = 0; s < n; ++s)
+      {
+        all[s].assign(buf.data() + offs[s], buf.data() + offs[s] + lens[s]);
+      }
+    }
+  }
+
+private:
+  static constexpr int Tag = 7734;
+  vtkMultiProcessController* C;
+};
 } // namespace
+
+vtkCxxSetObjectMacro(vtkHybridUnstructuredVolumeMapper, Controller, vtkMultiProcessController);
 
 struct vtkHybridUnstructuredVolumeMapper::Internals
 {
@@ -97,6 +255,7 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   double Range[2] = { 0, 1 };
   double PrepareSeconds = 0;
   bool WarnedInvalid = false;
+  bool HasRange = false;
 
   hvr::TransferFunction TF;
   vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
@@ -109,7 +268,9 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   std::string Backend;
   std::string JSON;
   std::string Table;
+  std::string ParallelTable;
   bool WarnedCamera = false;
+  hvr::DistributedResult Parallel;
 
   hvr::TetMesh Mesh() const
   {
@@ -127,6 +288,7 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
 vtkHybridUnstructuredVolumeMapper::vtkHybridUnstructuredVolumeMapper()
   : Internal(new Internals)
 {
+  this->SetController(vtkMultiProcessController::GetGlobalController());
   this->Internal->Display = vtkSmartPointer<vtkRayCastImageDisplayHelper>::Take(
     vtkRayCastImageDisplayHelper::New());
   if (this->Internal->Display)
@@ -135,7 +297,15 @@ vtkHybridUnstructuredVolumeMapper::vtkHybridUnstructuredVolumeMapper()
   }
 }
 
-vtkHybridUnstructuredVolumeMapper::~vtkHybridUnstructuredVolumeMapper() = default;
+vtkHybridUnstructuredVolumeMapper::~vtkHybridUnstructuredVolumeMapper()
+{
+  this->SetController(nullptr);
+}
+
+const char* vtkHybridUnstructuredVolumeMapper::GetLastParallelStatisticsTable()
+{
+  return this->Internal->ParallelTable.c_str();
+}
 
 void vtkHybridUnstructuredVolumeMapper::ReleaseGraphicsResources(vtkWindow* w)
 {
@@ -188,27 +358,38 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   Internals& in = *this->Internal;
   in.JSON.clear();
   in.Table.clear();
+  in.ParallelTable.clear();
+  vtkMultiProcessController* controller = this->Controller;
+  const bool parallel = controller && controller->GetNumberOfProcesses() > 1;
+  if (!ren || !vol || !vol->GetProperty())
+  {
+    // Nothing collective can start without a renderer and a volume (they are the same on
+    // every rank when the caller is correct).
+    vtkErrorMacro("Render needs a renderer and a volume with a property.");
+    return;
+  }
   vtkUnstructuredGridBase* input = this->GetInput();
+  bool localOk = true;
   if (!input)
   {
     vtkErrorMacro("No input to render.");
-    return;
-  }
-  if (!ren || !vol || !vol->GetProperty())
-  {
-    vtkErrorMacro("Render needs a renderer and a volume with a property.");
-    return;
+    if (!parallel)
+    {
+      return;
+    }
   }
 
   // --- Input -> tetrahedra (only when something changed).
   int cellFlag = -1;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = input ? vtkAbstractMapper::GetScalars(input, this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag) : nullptr;
+  // An empty piece (common on some ranks) is valid even without arrays.
+  const bool emptyPiece = input && input->GetNumberOfCells() == 0;
   double matrix[16];
   vtkMatrix4x4::DeepCopy(matrix, vol->GetMatrix());
-  const bool changed = !in.Valid || in.Input != input || in.InputTime != input->GetMTime() ||
+  const bool changed = input && (!in.Valid || in.Input != input || in.InputTime != input->GetMTime() ||
     in.ScalarArray != scalars || (scalars && in.ScalarTime != scalars->GetMTime()) ||
-    in.CellFlag != cellFlag || !std::equal(matrix, matrix + 16, in.Matrix);
+    in.CellFlag != cellFlag || !std::equal(matrix, matrix + 16, in.Matrix));
   in.PrepareSeconds = 0;
   if (changed)
   {
@@ -224,21 +405,53 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.Tets.clear();
     in.Scalars.clear();
     in.WarnedInvalid = false;
-    if (!scalars)
+    in.HasRange = false;
+    if (emptyPiece)
+    {
+      in.Valid = true;
+    }
+    else if (!scalars)
     {
       vtkErrorMacro("No scalars to render: the input has no "
         << (this->ArrayName && *this->ArrayName ? std::string("array '") + this->ArrayName + "'"
                                                 : std::string("active scalars"))
         << " in the requested point or cell data.");
-      return;
     }
-    if (scalars->GetNumberOfComponents() != 1)
+    else if (scalars->GetNumberOfComponents() != 1)
     {
       vtkErrorMacro("Only single-component scalars can be rendered; array '"
         << (scalars->GetName() ? scalars->GetName() : "(unnamed)") << "' has "
         << scalars->GetNumberOfComponents() << " components.");
+    }
+    else
+    {
+      this->BuildTetrahedra(input, scalars, cellFlag, vol);
+    }
+    in.PrepareSeconds = Now() - t0;
+  }
+  if (!in.Valid)
+  {
+    // The error was reported when the input changed. In parallel this rank still takes part
+    // with an empty piece, so that the others render theirs.
+    if (!parallel)
+    {
       return;
     }
+  }
+  if (!in.Valid || !input)
+  {
+    in.Points.clear();
+    in.Tets.clear();
+    in.Scalars.clear();
+  }
+  this->RenderPrepared(ren, vol, tStart, parallel, localOk);
+}
+
+void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
+  vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol)
+{
+  Internals& in = *this->Internal;
+  {
     const vtkIdType npts = input->GetNumberOfPoints();
     const vtkIdType ncells = input->GetNumberOfCells();
     in.CellScalars = cellFlag == 1;
@@ -375,47 +588,20 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       vtkWarningMacro("Skipped " << badIds << " cells with point ids out of range and "
                                  << malformed << " cells with a wrong number of points.");
     }
+    in.HasRange = lo <= hi;
     in.Valid = true;
-    in.PrepareSeconds = Now() - t0;
   }
-  if (!in.Valid)
-  {
-    return; // the error was reported when the input changed
-  }
+}
 
-  // --- Transfer function (cheap; rebuilt every frame so edits show at once).
-  vtkVolumeProperty* prop = vol->GetProperty();
-  const int n = this->TransferFunctionTableSize;
-  std::vector<float> rgb(3 * static_cast<size_t>(n)), opacity(n);
-  if (prop->GetColorChannels(0) == 1)
-  {
-    std::vector<float> gray(n);
-    prop->GetGrayTransferFunction(0)->GetTable(in.Range[0], in.Range[1], n, gray.data());
-    for (int i = 0; i < n; ++i)
-    {
-      rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
-    }
-  }
-  else
-  {
-    prop->GetRGBTransferFunction(0)->GetTable(in.Range[0], in.Range[1], n, rgb.data());
-  }
-  prop->GetScalarOpacity(0)->GetTable(in.Range[0], in.Range[1], n, opacity.data());
-  const double unit = prop->GetScalarOpacityUnitDistance(0);
-  if (!in.TF.Set(in.Range[0], in.Range[1], rgb, opacity, unit > 0 ? unit : 1.0))
-  {
-    vtkErrorMacro("Invalid transfer function.");
-    return;
-  }
+void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
+  vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel, bool localOk)
+{
+  Internals& in = *this->Internal;
+  vtkMultiProcessController* controller = this->Controller;
 
   // --- Camera and image.
   int width = 0, height = 0, x0 = 0, y0 = 0;
   ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
-  if (width <= 0 || height <= 0)
-  {
-    vtkWarningMacro("Zero-size viewport (" << width << " x " << height << "): nothing to render.");
-    return;
-  }
   vtkCamera* cam = ren->GetActiveCamera();
   hvr::Camera hc;
   cam->GetPosition(hc.Position);
@@ -424,17 +610,17 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   hc.Parallel = cam->GetParallelProjection() != 0;
   hc.ParallelScale = cam->GetParallelScale();
   hc.ViewAngle = cam->GetViewAngle();
-  if (cam->GetUseHorizontalViewAngle())
+  if (cam->GetUseHorizontalViewAngle() && height > 0)
   {
     const double aspect = static_cast<double>(width) / height;
     hc.ViewAngle = 2.0 *
       std::atan(std::tan(hc.ViewAngle * 0.5 * vtkMath::Pi() / 180.0) / aspect) * 180.0 /
       vtkMath::Pi();
   }
-  double range[2];
-  cam->GetClippingRange(range);
-  hc.Near = range[0];
-  hc.Far = range[1];
+  double clip[2];
+  cam->GetClippingRange(clip);
+  hc.Near = clip[0];
+  hc.Far = clip[1];
   const double* wc = cam->GetWindowCenter();
   if (!in.WarnedCamera && (wc[0] != 0 || wc[1] != 0 || cam->GetUseOffAxisProjection()))
   {
@@ -442,13 +628,86 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                     "a centred projection.");
     in.WarnedCamera = true;
   }
-  hvr::View view;
-  if (!view.Set(hc, width, height))
+  // The z-buffer is converted with this rank's own projection.
+  hvr::View zview;
+  const bool viewOk = zview.Set(hc, width, height);
+  double range[2] = { in.HasRange ? in.Range[0] : VTK_DOUBLE_MAX,
+    in.HasRange ? in.Range[1] : -VTK_DOUBLE_MAX };
+
+  // --- In parallel every rank must agree on the frame before anything collective: the
+  // image size, a usable camera, and the reduced clipping and scalar ranges.
+  if (parallel)
   {
-    vtkErrorMacro("Degenerate camera (position equals focal point, view up parallel to the "
-                  "view direction, or invalid angle/scale/clipping range).");
-    return;
+    double agree[9] = { localOk && viewOk ? 1.0 : 0.0, static_cast<double>(width),
+      -static_cast<double>(width), static_cast<double>(height), -static_cast<double>(height),
+      hc.Near, -hc.Far, range[0], -range[1] };
+    double out[9];
+    controller->AllReduce(agree, out, 9, vtkCommunicator::MIN_OP);
+    if (out[0] == 0.0 || out[1] != -out[2] || out[3] != -out[4])
+    {
+      if (width <= 0 || height <= 0)
+      {
+        vtkWarningMacro("Zero-size viewport (" << width << " x " << height << "): nothing to render.");
+      }
+      else if (!viewOk)
+      {
+        vtkErrorMacro("Degenerate camera (position equals focal point, view up parallel to "
+                      "the view direction, or invalid angle/scale/clipping range).");
+      }
+      else
+      {
+        vtkErrorMacro("The ranks disagree on the viewport size or one of them cannot render "
+                      "this frame; nothing is rendered.");
+      }
+      return;
+    }
+    hc.Near = out[5];
+    hc.Far = -out[6];
+    range[0] = out[7];
+    range[1] = -out[8];
   }
+  else
+  {
+    if (width <= 0 || height <= 0)
+    {
+      vtkWarningMacro("Zero-size viewport (" << width << " x " << height << "): nothing to render.");
+      return;
+    }
+    if (!viewOk)
+    {
+      vtkErrorMacro("Degenerate camera (position equals focal point, view up parallel to the "
+                    "view direction, or invalid angle/scale/clipping range).");
+      return;
+    }
+  }
+  if (!(range[0] <= range[1]))
+  {
+    range[0] = 0; // no finite scalar anywhere: any table will do
+    range[1] = 1;
+  }
+  hvr::View view;
+  view.Set(hc, width, height);
+
+  // --- Transfer function (cheap; rebuilt every frame so edits show at once).
+  vtkVolumeProperty* prop = vol->GetProperty();
+  const int n = this->TransferFunctionTableSize;
+  std::vector<float> rgb(3 * static_cast<size_t>(n)), opacity(n);
+  if (prop->GetColorChannels(0) == 1)
+  {
+    std::vector<float> gray(n);
+    prop->GetGrayTransferFunction(0)->GetTable(range[0], range[1], n, gray.data());
+    for (int i = 0; i < n; ++i)
+    {
+      rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
+    }
+  }
+  else
+  {
+    prop->GetRGBTransferFunction(0)->GetTable(range[0], range[1], n, rgb.data());
+  }
+  prop->GetScalarOpacity(0)->GetTable(range[0], range[1], n, opacity.data());
+  const double unit = prop->GetScalarOpacityUnitDistance(0);
+  in.TF.Set(range[0], range[1], rgb, opacity, unit > 0 ? unit : 1.0);
 
   hvr::SamplerOptions options;
   options.SamplesPerRay = this->SamplesPerRay;
@@ -467,7 +726,7 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (float& z : in.DepthLimit)
       {
         z = z >= 1.f ? std::numeric_limits<float>::infinity()
-                     : static_cast<float>(view.DepthFromNDC(2.0 * z - 1.0));
+                     : static_cast<float>(zview.DepthFromNDC(2.0 * z - 1.0));
       }
       options.DepthLimit = in.DepthLimit.data();
     }
@@ -476,35 +735,118 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // --- The frame, on the chosen vtkSMPTools backend.
   const std::string backend = ChooseBackend();
   bool ok = false;
+  std::vector<float> tileImage;
+  const std::vector<float>* image = &in.Result.RGBA;
   vtkSMPTools::LocalScope(vtkSMPTools::Config{ this->NumberOfThreads, backend, false }, [&]() {
     in.Threads = vtkSMPTools::GetEstimatedNumberOfThreads();
     in.Backend = vtkSMPTools::GetBackend();
-    ok = hvr::RenderFrame(in.Mesh(), view, in.TF, options, SMPFor(), in.Result);
+    if (!parallel)
+    {
+      ok = hvr::RenderFrame(in.Mesh(), view, in.TF, options, SMPFor(), in.Result);
+      return;
+    }
+    hvr::DistributedOptions dopt;
+    dopt.Mode = this->Mode == OBJECT_ORDER ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid;
+    dopt.Threshold = this->Threshold >= VTK_DOUBLE_MAX ? std::numeric_limits<double>::infinity()
+                                                      : this->Threshold;
+    dopt.CollectRank = this->ImageCollection == COLLECT_ON_ALL
+      ? -1
+      : (this->ImageCollection == COLLECT_NONE ? -2 : 0);
+    ControllerComm comm(controller);
+    ok = hvr::RenderDistributed(in.Mesh(), view, in.TF, options, dopt, comm, SMPFor(), in.Parallel);
   });
   if (!ok)
   {
-    vtkErrorMacro("Rendering failed (invalid view).");
+    vtkErrorMacro("Rendering failed: "
+      << (parallel ? in.Parallel.Error : std::string("invalid view")));
     return;
   }
-  const hvr::FrameStats& st = in.Result.Stats;
-  if (st.Cells.Invalid > 0 && !in.WarnedInvalid)
+  hvr::FrameStats report;
+  if (parallel)
   {
-    vtkWarningMacro("Skipped " << st.Cells.Invalid << " tetrahedra: " << st.Cells.Degenerate
-                               << " with zero volume, " << st.Cells.NonFinite
-                               << " with non-finite coordinates or scalars, " << st.Cells.BadIds
-                               << " with bad point ids.");
-    in.WarnedInvalid = true;
+    // The whole image where it was collected, else this rank's tiles only.
+    const hvr::DistributedResult& pr = in.Parallel;
+    if (pr.RGBA.size() == 4 * static_cast<size_t>(width) * height)
+    {
+      image = &pr.RGBA;
+    }
+    else
+    {
+      tileImage.assign(4 * static_cast<size_t>(width) * height, 0.f);
+      const int tw = pr.Own.X1 - pr.Own.X0;
+      for (int y = pr.Own.Y0; y < pr.Own.Y1; ++y)
+      {
+        for (int x = pr.Own.X0; x < pr.Own.X1; ++x)
+        {
+          const size_t l = static_cast<size_t>(y - pr.Own.Y0) * tw + (x - pr.Own.X0);
+          if (pr.Own.Mask[l])
+          {
+            std::copy(&pr.Own.RGBA[4 * l], &pr.Own.RGBA[4 * l] + 4,
+              &tileImage[4 * (static_cast<size_t>(y) * width + x)]);
+          }
+        }
+      }
+      image = &tileImage;
+    }
+    const int me = controller->GetLocalProcessId();
+    const hvr::RankStats& rs = pr.PerRank[me];
+    for (int p = 0; p < hvr::RankStats::Total; ++p)
+    {
+      report.Phases.push_back({ hvr::RankStats::PhaseName(p), rs.Seconds[p] });
+    }
+    report.Width = width;
+    report.Height = height;
+    report.Depth = pr.Depth;
+    for (const auto& s : pr.PerRank)
+    {
+      report.Cells.Total += static_cast<int64_t>(s.CellsTotal);
+      report.Cells.CulledFrustum += static_cast<int64_t>(s.CulledFrustum);
+      report.Cells.CulledOpacity += static_cast<int64_t>(s.CulledOpacity);
+      report.Cells.Invalid += static_cast<int64_t>(s.CellsInvalid);
+      report.Cells.Visible += static_cast<int64_t>(s.CellsSmall + s.CellsLarge);
+      report.Sampling.CellsSampled += static_cast<int64_t>(s.CellsSmall + s.CellsLarge);
+      report.Sampling.Samples += static_cast<int64_t>(s.Samples);
+      report.Sampling.Partials += static_cast<int64_t>(s.PartialsMade);
+      report.Sampling.PeakSampleBytes =
+        std::max(report.Sampling.PeakSampleBytes, static_cast<int64_t>(s.PeakSampleBytes));
+    }
+    in.ParallelTable = hvr::DistributedTable(pr);
+    if (pr.Cells.Invalid > 0 && !in.WarnedInvalid)
+    {
+      vtkWarningMacro("Skipped " << pr.Cells.Invalid << " tetrahedra: " << pr.Cells.Degenerate
+                                 << " with zero volume, " << pr.Cells.NonFinite
+                                 << " with non-finite coordinates or scalars, " << pr.Cells.BadIds
+                                 << " with bad point ids.");
+      in.WarnedInvalid = true;
+    }
+  }
+  else
+  {
+    report = in.Result.Stats;
+    const hvr::FrameStats& st = in.Result.Stats;
+    if (st.Cells.Invalid > 0 && !in.WarnedInvalid)
+    {
+      vtkWarningMacro("Skipped " << st.Cells.Invalid << " tetrahedra: " << st.Cells.Degenerate
+                                 << " with zero volume, " << st.Cells.NonFinite
+                                 << " with non-finite coordinates or scalars, " << st.Cells.BadIds
+                                 << " with bad point ids.");
+      in.WarnedInvalid = true;
+    }
   }
 
   // --- Blend into the render window (premultiplied colours over what is drawn).
   const double tDraw = Now();
   const size_t npix = static_cast<size_t>(width) * height;
   in.Image.resize(4 * npix);
-  const float* src = in.Result.RGBA.data();
+  const float* src = image->data();
   for (size_t i = 0; i < 4 * npix; ++i)
   {
     const float v = src[i] * 255.f + 0.5f;
     in.Image[i] = static_cast<unsigned char>(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
+  }
+  if (image != &in.Result.RGBA)
+  {
+    in.Result.RGBA = *image; // GetLastImage returns what was drawn
   }
   if (in.Display && !ren->GetRenderWindow()->GetAbortRender())
   {
@@ -517,15 +859,19 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   in.DrawSeconds = Now() - tDraw;
   in.FrameSeconds = Now() - tStart - in.PrepareSeconds;
 
-  hvr::FrameStats report = st;
-  report.Phases.insert(report.Phases.begin(),
-    { "setup", in.FrameSeconds - st.TotalSeconds - in.DrawSeconds });
+  const double known = parallel ? in.Parallel.PerRank[controller->GetLocalProcessId()].Seconds[hvr::RankStats::Total]
+                                : report.TotalSeconds;
+  report.Phases.insert(report.Phases.begin(), { "setup", in.FrameSeconds - known - in.DrawSeconds });
   report.Phases.push_back({ "draw", in.DrawSeconds });
   report.TotalSeconds = in.FrameSeconds;
-  in.JSON = hvr::StatsToJSON(report,
-    { { "prepare_seconds", std::to_string(in.PrepareSeconds) },
-      { "threads", std::to_string(in.Threads) },
-      { "smp_backend", hvr::JSONString(in.Backend) } });
+  std::vector<std::pair<std::string, std::string>> extra = { { "prepare_seconds",
+                                                               std::to_string(in.PrepareSeconds) },
+    { "threads", std::to_string(in.Threads) }, { "smp_backend", hvr::JSONString(in.Backend) } };
+  const std::string members = parallel
+    ? hvr::DistributedJSONMembers(
+        in.Parallel, this->Mode == OBJECT_ORDER ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid)
+    : std::string("\"mode\": \"serial\", \"ranks\": 1, \"load_imbalance\": 1, \"bytes_sent\": 0");
+  in.JSON = hvr::StatsToJSON(report, extra, members);
   in.Table = hvr::StatsTable(report);
 }
 

@@ -44,6 +44,18 @@
  * Every render records statistics (GetLastFrameStatistics: JSON with the per-phase times,
  * cell counts, samples, partials and peak sample storage).
  *
+ * Parallel rendering: with a controller of more than one process, Render() is collective
+ * (every rank must call it for the same frame, with the same camera and viewport size). Each
+ * rank's input is its own piece; nothing is redistributed. Mode ObjectOrder samples every
+ * visible cell where it lives and sends the partials to the owners of the image tiles; Hybrid
+ * (default) does so for small cells and sends large cells (with their vertices and scalars)
+ * to the tile owners, who sample them in image order. Tiles are dealt by estimated work. The
+ * scalar range of the transfer-function tables, the depth range and the clipping range are
+ * reduced over the ranks so that every rank samples the same positions. Each rank draws its
+ * own tiles; the whole image is collected on rank 0 (ImageCollection). Statistics then hold
+ * every rank's phase times (the paper's Table 3) and the load imbalance (slowest busy time /
+ * average busy time, waiting excluded).
+ *
  * @sa vtkUnstructuredGridVolumeRayCastMapper vtkProjectedTetrahedraMapper
  */
 
@@ -55,7 +67,10 @@
 
 #include <memory> // For std::unique_ptr
 
+class vtkDataArray;
 class vtkFloatArray;
+class vtkMultiProcessController;
+class vtkUnstructuredGridBase;
 
 class HYBRIDVOLUMERENDERING_EXPORT vtkHybridUnstructuredVolumeMapper
   : public vtkUnstructuredGridVolumeMapper
@@ -153,6 +168,63 @@ public:
    */
   const char* GetLastFrameStatisticsTable();
 
+  ///@{
+  /**
+   * The processes that render together. Default: vtkMultiProcessController's global
+   * controller (serial rendering if there is none or it has one process).
+   */
+  void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
+  enum
+  {
+    OBJECT_ORDER = 0,
+    HYBRID = 1
+  };
+  ///@{
+  /**
+   * Parallel scheme: OBJECT_ORDER (the baseline) or HYBRID (default).
+   */
+  vtkSetClampMacro(Mode, int, OBJECT_ORDER, HYBRID);
+  vtkGetMacro(Mode, int);
+  void SetModeToObjectOrder() { this->SetMode(OBJECT_ORDER); }
+  void SetModeToHybrid() { this->SetMode(HYBRID); }
+  ///@}
+
+  ///@{
+  /**
+   * Hybrid mode: a cell is large when it covers more than this many estimated samples
+   * (screen bounding box x depth samples). Negative (default -1): automatic, from a cost
+   * model of samples per rank against bytes to send, choosing object order unless the
+   * hybrid scheme is clearly cheaper. 0: every cell is large (pure image order); VTK_DOUBLE_MAX:
+   * none is (identical to object order).
+   */
+  vtkSetMacro(Threshold, double);
+  vtkGetMacro(Threshold, double);
+  ///@}
+
+  enum
+  {
+    COLLECT_ON_ROOT = 0,
+    COLLECT_ON_ALL = 1,
+    COLLECT_NONE = 2
+  };
+  ///@{
+  /**
+   * Where the whole image is assembled: on rank 0 (default), on all ranks, or nowhere (each
+   * rank keeps and draws its own tiles, for an outer compositor such as IceT).
+   */
+  vtkSetClampMacro(ImageCollection, int, COLLECT_ON_ROOT, COLLECT_NONE);
+  vtkGetMacro(ImageCollection, int);
+  ///@}
+
+  /**
+   * Per-rank statistics table of the last parallel render, in the shape of the paper's
+   * Table 3 (empty after a serial render).
+   */
+  const char* GetLastParallelStatisticsTable();
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
 
@@ -167,10 +239,18 @@ protected:
   int TransferFunctionTableSize = 4096;
   int TileSize = 32;
   int ChunkDepth = 128;
+  vtkMultiProcessController* Controller = nullptr;
+  int Mode = HYBRID;
+  double Threshold = -1;
+  int ImageCollection = COLLECT_ON_ROOT;
 
 private:
   vtkHybridUnstructuredVolumeMapper(const vtkHybridUnstructuredVolumeMapper&) = delete;
   void operator=(const vtkHybridUnstructuredVolumeMapper&) = delete;
+
+  void BuildTetrahedra(
+    vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol);
+  void RenderPrepared(vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel, bool localOk);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -229,6 +229,8 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   st.CellsSmall = static_cast<double>(nvis - nlarge);
   st.CellsCulled = static_cast<double>(R.Cells.CulledFrustum + R.Cells.CulledOpacity);
   st.CellsInvalid = static_cast<double>(R.Cells.Invalid);
+  st.CulledFrustum = static_cast<double>(R.Cells.CulledFrustum);
+  st.CulledOpacity = static_cast<double>(R.Cells.CulledOpacity);
 
   // --- 3. Tiles, balanced by the reduced image-order cost.
   const int B = std::max(4, std::min(options.TileSize, 256));

@@ -47,8 +47,8 @@ std::string Num(double v)
 }
 } // namespace
 
-std::string StatsToJSON(
-  const FrameStats& st, const std::vector<std::pair<std::string, std::string>>& extra)
+std::string StatsToJSON(const FrameStats& st,
+  const std::vector<std::pair<std::string, std::string>>& extra, const std::string& rawMembers)
 {
   std::ostringstream o;
   o << "{\n  \"total_seconds\": " << Num(st.TotalSeconds) << ",\n  \"phases\": {";
@@ -71,6 +71,10 @@ std::string StatsToJSON(
   for (const auto& kv : extra)
   {
     o << ",\n  " << JSONString(kv.first) << ": " << kv.second;
+  }
+  if (!rawMembers.empty())
+  {
+    o << ",\n  " << rawMembers;
   }
   o << "\n}\n";
   return o.str();

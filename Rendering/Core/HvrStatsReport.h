@@ -12,9 +12,11 @@ namespace hvr
 {
 /// JSON object with total_seconds, phases, cells {total, culled_frustum, culled_opacity,
 /// invalid, sampled}, samples, segments, partials, exact_tests, peak_sample_bytes,
-/// image [W, H], samples_per_ray, plus the given extra members (name, raw JSON value).
+/// image [W, H], samples_per_ray, plus the given extra members (name, raw JSON value) and
+/// `rawMembers` (already formatted "name": value pairs separated by commas, no braces).
 std::string StatsToJSON(const FrameStats& stats,
-  const std::vector<std::pair<std::string, std::string>>& extra = {});
+  const std::vector<std::pair<std::string, std::string>>& extra = {},
+  const std::string& rawMembers = std::string());
 
 /// Human-readable table of the phases and counters.
 std::string StatsTable(const FrameStats& stats);
