@@ -7,6 +7,12 @@
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkDummyController.h"
+#include "vtkExtractCells.h"
+#include "vtkIdList.h"
+#include "vtkMPIController.h"
+#include "vtkMultiProcessController.h"
+#include "vtk_mpi.h"
 #include "vtkEnzoLikeSource.h"
 #include "vtkNew.h"
 #include "vtkOpenGLProjectedTetrahedraMapper.h"
@@ -28,6 +34,8 @@
 
 #include "HvrColorMap.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,18 +67,59 @@ Image and sampling:
   --size WxH (default 1024x1024)  --samples S (default 512)  --threads N (default 0 = all)
   --termination A (early ray termination opacity, default 0.999; 1 = off)
   --background r,g,b (default 0,0,0)
+Parallel (under mpiexec -n N; every rank keeps its own piece):
+  --mode hybrid|object-order (default hybrid)   --threshold N|auto|inf (default auto)
+  --split spatial|random (default spatial): how cells are dealt to ranks (a generated
+        dataset is generated piece by piece when spatial; files are split at load time)
 Output:
   --output FILE.png  --stats FILE.json  --frames N (render N frames, report the last; default 1)
+  (rank 0 writes the files and prints the tables)
 Comparison (benchmarks):
   --mapper hybrid|bunyk|projected-tetra   render with this mapper instead (default hybrid): VTK's
                                           vtkUnstructuredGridVolumeRayCastMapper (Bunyk, linear
                                           ray integrator) or vtkProjectedTetrahedraMapper
 )";
 
+vtkMultiProcessController* Controller = nullptr;
+
+int Rank()
+{
+  return Controller ? Controller->GetLocalProcessId() : 0;
+}
+
+int Ranks()
+{
+  return Controller ? Controller->GetNumberOfProcesses() : 1;
+}
+
 [[noreturn]] void Fail(const std::string& msg, int code = 2)
 {
-  std::cerr << "hybrid-render: " << msg << "\n";
+  std::cerr << "hybrid-render" << (Ranks() > 1 ? " (rank " + std::to_string(Rank()) + ")" : "")
+            << ": " << msg << "\n";
+  if (Ranks() > 1)
+  {
+    // Other ranks may be waiting in a collective call: end them all.
+    MPI_Abort(MPI_COMM_WORLD, code);
+  }
+  if (Controller)
+  {
+    Controller->Finalize();
+  }
   std::exit(code);
+}
+
+// Launched by mpiexec (OpenMPI, MPICH or PMIx)? Only then is MPI initialized, so that a plain
+// run needs no MPI environment.
+bool LaunchedByMPI()
+{
+  for (const char* v : { "OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS" })
+  {
+    if (std::getenv(v))
+    {
+      return true;
+    }
+  }
+  return false;
 }
 
 double Now()
@@ -118,6 +167,85 @@ std::vector<double> ParseVector(const std::string& flag, const std::string& s, s
   return v;
 }
 
+// Cells of `grid` given to `piece` of `pieces`: recursive bisection of the cell centres along
+// the longest axis (spatial) or a hash of the cell id (random).
+vtkSmartPointer<vtkUnstructuredGrid> SplitCells(
+  vtkUnstructuredGrid* grid, int piece, int pieces, bool spatial)
+{
+  const vtkIdType n = grid->GetNumberOfCells();
+  vtkNew<vtkIdList> keep;
+  if (spatial)
+  {
+    std::vector<std::array<double, 3>> centre(n);
+    std::vector<vtkIdType> ids(n);
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      double b[6];
+      grid->GetCellBounds(c, b);
+      centre[c] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+      ids[c] = c;
+    }
+    size_t lo = 0, hi = ids.size();
+    int p0 = 0, np = pieces;
+    while (np > 1)
+    {
+      double mn[3] = { 1e300, 1e300, 1e300 }, mx[3] = { -1e300, -1e300, -1e300 };
+      for (size_t i = lo; i < hi; ++i)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          mn[k] = std::min(mn[k], centre[ids[i]][k]);
+          mx[k] = std::max(mx[k], centre[ids[i]][k]);
+        }
+      }
+      int axis = 0;
+      for (int k = 1; k < 3; ++k)
+      {
+        axis = (mx[k] - mn[k] > mx[axis] - mn[axis]) ? k : axis;
+      }
+      const int left = np / 2;
+      const size_t mid = lo + (hi - lo) * left / np;
+      std::nth_element(ids.begin() + lo, ids.begin() + mid, ids.begin() + hi,
+        [&](vtkIdType a, vtkIdType b) {
+          return centre[a][axis] < centre[b][axis] ||
+            (centre[a][axis] == centre[b][axis] && a < b);
+        });
+      if (piece < p0 + left)
+      {
+        hi = mid;
+        np = left;
+      }
+      else
+      {
+        lo = mid;
+        p0 += left;
+        np -= left;
+      }
+    }
+    for (size_t i = lo; i < hi; ++i)
+    {
+      keep->InsertNextId(ids[i]);
+    }
+  }
+  else
+  {
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      if (static_cast<int>((static_cast<uint64_t>(c) * 2654435761u) % pieces) == piece)
+      {
+        keep->InsertNextId(c);
+      }
+    }
+  }
+  vtkNew<vtkExtractCells> extract;
+  extract->SetInputData(grid);
+  extract->SetCellList(keep);
+  extract->Update();
+  auto out = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  out->ShallowCopy(extract->GetOutput());
+  return out;
+}
+
 bool EndsWith(const std::string& s, const std::string& suffix)
 {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -126,17 +254,37 @@ bool EndsWith(const std::string& s, const std::string& suffix)
 
 int main(int argc, char* argv[])
 {
+  vtkSmartPointer<vtkMultiProcessController> controller;
+  if (LaunchedByMPI())
+  {
+    auto mpi = vtkSmartPointer<vtkMPIController>::New();
+    mpi->Initialize(&argc, &argv);
+    controller = mpi;
+  }
+  else
+  {
+    controller = vtkSmartPointer<vtkDummyController>::New();
+    controller->Initialize(&argc, &argv);
+  }
+  vtkMultiProcessController::SetGlobalController(controller);
+  Controller = controller;
+  const int rank = Rank(), ranks = Ranks();
   std::map<std::string, std::string> opt;
   const std::vector<std::string> valued = { "--dataset", "--cells", "--seed", "--input", "--array",
     "--tf", "--colormap", "--unit-distance", "--camera", "--camera-position", "--focal-point",
     "--view-up", "--view-angle", "--parallel-scale", "--size", "--samples", "--threads",
-    "--termination", "--background", "--output", "--stats", "--frames", "--mapper" };
+    "--termination", "--background", "--output", "--stats", "--frames", "--mapper", "--mode",
+    "--threshold", "--split" };
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h")
     {
-      std::cout << Usage;
+      if (rank == 0)
+      {
+        std::cout << Usage;
+      }
+      controller->Finalize();
       return 0;
     }
     if (a == "--cell-data")
@@ -198,8 +346,29 @@ int main(int argc, char* argv[])
     background = ParseVector("--background", opt["--background"], 3);
   }
 
-  // --- Load.
+  const std::string mode = has("--mode") ? opt["--mode"] : "hybrid";
+  if (mode != "hybrid" && mode != "object-order")
+  {
+    Fail("--mode: expected hybrid or object-order, got '" + mode + "'");
+  }
+  double threshold = -1;
+  if (has("--threshold") && opt["--threshold"] != "auto")
+  {
+    threshold = opt["--threshold"] == "inf" ? VTK_DOUBLE_MAX : ParseNumber("--threshold", opt["--threshold"]);
+    if (threshold < 0)
+    {
+      Fail("--threshold must be a non-negative number, auto or inf");
+    }
+  }
+  const std::string split = has("--split") ? opt["--split"] : "spatial";
+  if (split != "spatial" && split != "random")
+  {
+    Fail("--split: expected spatial or random, got '" + split + "'");
+  }
+
+  // --- Load (each rank its own piece).
   const double tLoad = Now();
+  double distributeSeconds = 0;
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   std::string datasetName;
   if (has("--dataset"))
@@ -217,8 +386,22 @@ int main(int argc, char* argv[])
     {
       src->SetSeed(static_cast<int>(ParseInt("--seed", opt["--seed"], 0, 1 << 30)));
     }
-    src->Update();
-    grid = src->GetOutput();
+    if (split == "spatial")
+    {
+      src->UpdatePiece(rank, ranks, 0);
+      grid = src->GetOutput();
+    }
+    else
+    {
+      src->Update();
+      const double t = Now();
+      grid = src->GetOutput();
+      if (ranks > 1)
+      {
+        grid = SplitCells(grid, rank, ranks, false);
+      }
+      distributeSeconds = Now() - t;
+    }
     datasetName = "enzo";
   }
   else
@@ -268,9 +451,15 @@ int main(int argc, char* argv[])
           "with inline binary or ASCII data)",
         1);
     }
+    if (ranks > 1)
+    {
+      const double t = Now();
+      grid = SplitCells(grid, rank, ranks, split == "spatial");
+      distributeSeconds = Now() - t;
+    }
     datasetName = file;
   }
-  const double loadSeconds = Now() - tLoad;
+  const double loadSeconds = Now() - tLoad - distributeSeconds;
 
   // --- Scalars.
   const bool cellData = has("--cell-data");
@@ -304,10 +493,42 @@ int main(int argc, char* argv[])
   }
   double range[2];
   array->GetRange(range);
+  if (array->GetNumberOfTuples() == 0)
+  {
+    range[0] = VTK_DOUBLE_MAX;
+    range[1] = -VTK_DOUBLE_MAX;
+  }
+  {
+    double mine[2] = { range[0], -range[1] }, all[2];
+    controller->AllReduce(mine, all, 2, vtkCommunicator::MIN_OP);
+    range[0] = all[0];
+    range[1] = -all[1];
+    if (!(range[0] <= range[1]))
+    {
+      range[0] = 0;
+      range[1] = 1;
+    }
+  }
 
   // --- Transfer function.
   double bounds[6];
   grid->GetBounds(bounds);
+  {
+    // Global bounds (an empty piece reports an inverted box).
+    double mine[6], all[6];
+    const bool empty = grid->GetNumberOfPoints() == 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      mine[2 * k] = empty ? VTK_DOUBLE_MAX : bounds[2 * k];
+      mine[2 * k + 1] = empty ? VTK_DOUBLE_MAX : -bounds[2 * k + 1];
+    }
+    controller->AllReduce(mine, all, 6, vtkCommunicator::MIN_OP);
+    for (int k = 0; k < 3; ++k)
+    {
+      bounds[2 * k] = all[2 * k];
+      bounds[2 * k + 1] = -all[2 * k + 1];
+    }
+  }
   const double diag = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
     (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
     (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
@@ -386,6 +607,14 @@ int main(int argc, char* argv[])
   mapper->SetSamplesPerRay(samples);
   mapper->SetNumberOfThreads(threads);
   mapper->SetEarlyRayTerminationOpacity(termination);
+  mapper->SetController(controller);
+  mapper->SetMode(mode == "hybrid" ? vtkHybridUnstructuredVolumeMapper::HYBRID
+                                   : vtkHybridUnstructuredVolumeMapper::OBJECT_ORDER);
+  mapper->SetThreshold(threshold);
+  if (ranks > 1 && mapperName != "hybrid")
+  {
+    Fail("--mapper " + mapperName + " renders on one process only");
+  }
   vtkNew<vtkVolume> volume;
   volume->SetMapper(used);
   volume->SetProperty(property);
@@ -444,7 +673,7 @@ int main(int argc, char* argv[])
   {
     Fail("camera position and focal point coincide");
   }
-  renderer->ResetCameraClippingRange();
+  renderer->ResetCameraClippingRange(bounds); // the same on every rank
 
   double renderSeconds = 0;
   for (int f = 0; f < frames; ++f)
@@ -471,7 +700,7 @@ int main(int argc, char* argv[])
     statsJSON = buf;
   }
 
-  if (has("--output"))
+  if (rank == 0 && has("--output"))
   {
     vtkNew<vtkWindowToImageFilter> grab;
     grab->SetInput(window);
@@ -489,13 +718,30 @@ int main(int argc, char* argv[])
     }
   }
 
-  std::printf("hybrid-render: %s, %lld cells, %d x %d, %d samples per ray, tf %s, camera %s\n",
-    datasetName.c_str(), static_cast<long long>(grid->GetNumberOfCells()), width, height, samples,
-    tfName.c_str(), cameraName.c_str());
-  std::printf("load (apart from the frame): %.4f s\n", loadSeconds);
+  double cellsAll = static_cast<double>(grid->GetNumberOfCells()), cellsSum = 0;
+  controller->AllReduce(&cellsAll, &cellsSum, 1, vtkCommunicator::SUM_OP);
+  if (rank != 0)
+  {
+    controller->Finalize();
+    return 0;
+  }
+  std::printf("hybrid-render: %s, %lld cells, %d x %d, %d samples per ray, tf %s, camera %s, "
+              "%d rank(s), mode %s\n",
+    datasetName.c_str(), static_cast<long long>(cellsSum), width, height, samples,
+    tfName.c_str(), cameraName.c_str(), ranks, ranks > 1 ? mode.c_str() : "serial");
+  std::printf("load (apart from the frame): %.4f s", loadSeconds);
+  if (ranks > 1)
+  {
+    std::printf(", split among ranks: %.4f s", distributeSeconds);
+  }
+  std::printf("\n");
   if (mapperName == "hybrid")
   {
     std::printf("%s", mapper->GetLastFrameStatisticsTable());
+    if (ranks > 1)
+    {
+      std::printf("per rank (the paper's Table 3):\n%s", mapper->GetLastParallelStatisticsTable());
+    }
   }
   else
   {
@@ -509,11 +755,11 @@ int main(int argc, char* argv[])
     const size_t close = json.rfind('}');
     char extra[512];
     std::snprintf(extra, sizeof(extra),
-      ",\n  \"load_seconds\": %.9g,\n  \"render_window_seconds\": %.9g,\n  \"mapper\": \"%s\",\n  \"dataset\": \"%s\",\n"
+      ",\n  \"load_seconds\": %.9g,\n  \"distribute_seconds\": %.9g,\n  \"render_window_seconds\": %.9g,\n  \"mapper\": \"%s\",\n  \"dataset\": \"%s\",\n"
       "  \"input_cells\": %lld,\n  \"transfer_function\": \"%s\",\n  \"camera\": \"%s\",\n"
       "  \"unit_distance\": %.9g\n",
-      loadSeconds, renderSeconds, mapperName.c_str(), has("--dataset") ? "enzo" : "file",
-      static_cast<long long>(grid->GetNumberOfCells()), has("--colormap") ? "colormap" : tfName.c_str(),
+      loadSeconds, distributeSeconds, renderSeconds, mapperName.c_str(), has("--dataset") ? "enzo" : "file",
+      static_cast<long long>(cellsSum), has("--colormap") ? "colormap" : tfName.c_str(),
       cameraName.c_str(), unit);
     // Drop the closing newline before '}' and append our members.
     size_t cut = close;
@@ -529,5 +775,6 @@ int main(int argc, char* argv[])
       Fail("could not write '" + opt["--stats"] + "'", 1);
     }
   }
+  controller->Finalize();
   return 0;
 }

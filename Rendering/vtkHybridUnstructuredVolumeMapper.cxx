@@ -37,6 +37,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -234,6 +235,24 @@ private:
   vtkMultiProcessController* C;
 };
 } // namespace
+
+// The parallel members of the statistics for a one-process frame (one per_rank entry).
+static std::string SerialMembers(const hvr::FrameStats& r, const char* mode)
+{
+  std::ostringstream o;
+  o << "\"mode\": \"" << mode << "\",\n  \"ranks\": 1,\n  \"load_imbalance\": 1,\n"
+    << "  \"bytes_sent\": 0,\n  \"threshold\": null,\n  \"per_rank\": [\n    {\"rank\": 0, \"phases\": {";
+  for (size_t i = 0; i < r.Phases.size(); ++i)
+  {
+    o << (i ? ", " : "") << hvr::JSONString(r.Phases[i].first) << ": " << r.Phases[i].second;
+  }
+  o << "}, \"busy_seconds\": " << r.TotalSeconds << ", \"cells\": {\"total\": " << r.Cells.Total
+    << ", \"small\": " << r.Cells.Visible << ", \"large\": 0, \"culled\": "
+    << r.Cells.CulledFrustum + r.Cells.CulledOpacity << "}, \"samples\": " << r.Sampling.Samples
+    << ", \"partials_made\": " << r.Sampling.Partials
+    << ", \"partials_sent\": 0, \"partials_received\": 0, \"bytes_sent\": 0}\n  ]";
+  return o.str();
+}
 
 vtkCxxSetObjectMacro(vtkHybridUnstructuredVolumeMapper, Controller, vtkMultiProcessController);
 
@@ -870,7 +889,7 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   const std::string members = parallel
     ? hvr::DistributedJSONMembers(
         in.Parallel, this->Mode == OBJECT_ORDER ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid)
-    : std::string("\"mode\": \"serial\", \"ranks\": 1, \"load_imbalance\": 1, \"bytes_sent\": 0");
+    : SerialMembers(report, this->Mode == OBJECT_ORDER ? "object-order" : "hybrid");
   in.JSON = hvr::StatsToJSON(report, extra, members);
   in.Table = hvr::StatsTable(report);
 }

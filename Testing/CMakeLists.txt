@@ -51,3 +51,22 @@ add_test(NAME HybridVolume.CLI.Render
     -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
     -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLI.cmake")
 set_tests_properties(HybridVolume.CLI.Render PROPERTIES LABELS cli TIMEOUT 600)
+
+# ---- The distributed scheme through MPI (mpiexec -n 1..4; oversubscribed on small machines).
+find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+if (MPIEXEC_EXECUTABLE)
+  add_test(NAME HybridVolume.MPI.Meshes
+    COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/WriteTestMeshes.py"
+      "${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes")
+  set_tests_properties(HybridVolume.MPI.Meshes PROPERTIES FIXTURES_SETUP mpi_meshes LABELS mpi)
+  foreach (_n 1 2 3 4)
+    add_test(NAME HybridVolume.MPI.SameImage.${_n}
+      COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+        -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/${_n}
+        -DMESH=${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes/mesh.vtu
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPI.cmake")
+    set_tests_properties(HybridVolume.MPI.SameImage.${_n} PROPERTIES LABELS mpi TIMEOUT 900
+      RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
+  endforeach ()
+endif ()

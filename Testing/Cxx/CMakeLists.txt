@@ -37,3 +37,6 @@ add_test(NAME HybridVolume.TestThreads.UserBackend
     -B "${_hvr_baselines}" -T "${_hvr_temp}")
 set_tests_properties(HybridVolume.TestThreads.UserBackend PROPERTIES LABELS vtk
   ENVIRONMENT "VTK_SMP_BACKEND_IN_USE=Sequential")
+
+add_executable(HybridVolumeImageDiff HybridVolumeImageDiff.cxx)
+target_link_libraries(HybridVolumeImageDiff PRIVATE VTK::IOImage VTK::CommonDataModel)
