@@ -675,6 +675,9 @@ int main(int argc, char* argv[])
   }
   renderer->ResetCameraClippingRange(bounds); // the same on every rank
 
+  // Every rank reports the bounds of the whole mesh, so that VTK's frustum culling makes the
+  // same decision everywhere (a rank skipping a collective render would hang the others).
+  mapper->UpdateGlobalBounds();
   double renderSeconds = 0;
   for (int f = 0; f < frames; ++f)
   {

@@ -321,6 +321,52 @@ vtkHybridUnstructuredVolumeMapper::~vtkHybridUnstructuredVolumeMapper()
   this->SetController(nullptr);
 }
 
+double* vtkHybridUnstructuredVolumeMapper::GetBounds()
+{
+  if (this->HasGlobalBounds && this->Controller && this->Controller->GetNumberOfProcesses() > 1)
+  {
+    std::copy(this->GlobalBounds, this->GlobalBounds + 6, this->Bounds);
+    return this->Bounds;
+  }
+  return this->Superclass::GetBounds();
+}
+
+void vtkHybridUnstructuredVolumeMapper::UpdateGlobalBounds()
+{
+  double local[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  vtkDataSet* input = this->GetInput();
+  if (input && input->GetNumberOfPoints() > 0)
+  {
+    double b[6];
+    input->GetBounds(b);
+    for (int k = 0; k < 3; ++k)
+    {
+      local[2 * k] = b[2 * k];
+      local[2 * k + 1] = -b[2 * k + 1];
+    }
+  }
+  double global[6];
+  if (this->Controller && this->Controller->GetNumberOfProcesses() > 1)
+  {
+    this->Controller->AllReduce(local, global, 6, vtkCommunicator::MIN_OP);
+  }
+  else
+  {
+    std::copy(local, local + 6, global);
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    this->GlobalBounds[2 * k] = global[2 * k];
+    this->GlobalBounds[2 * k + 1] = -global[2 * k + 1];
+  }
+  this->HasGlobalBounds = global[0] != VTK_DOUBLE_MAX;
+  if (!this->HasGlobalBounds)
+  {
+    vtkMath::UninitializeBounds(this->GlobalBounds);
+  }
+}
+
 const char* vtkHybridUnstructuredVolumeMapper::GetLastParallelStatisticsTable()
 {
   return this->Internal->ParallelTable.c_str();
@@ -684,6 +730,7 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
     hc.Far = -out[6];
     range[0] = out[7];
     range[1] = -out[8];
+    this->UpdateGlobalBounds(); // so that the next frame's culling agrees on every rank
   }
   else
   {

@@ -219,6 +219,23 @@ public:
   vtkGetMacro(ImageCollection, int);
   ///@}
 
+  ///@{
+  /**
+   * Bounds of the whole distributed mesh once known (after UpdateGlobalBounds() or a parallel
+   * render), else of this rank's piece. Reporting the same bounds on every rank keeps VTK's
+   * frustum culling from skipping the mapper on ranks whose piece is empty or out of view,
+   * which would leave the other ranks waiting in the collective render.
+   */
+  double* GetBounds() VTK_SIZEHINT(6) override;
+  void GetBounds(double bounds[6]) override { this->Superclass::GetBounds(bounds); }
+  ///@}
+
+  /**
+   * Collective: reduces the bounds of all ranks' pieces (call it on every rank before the
+   * first render when some pieces may be empty or outside the view).
+   */
+  void UpdateGlobalBounds();
+
   /**
    * Per-rank statistics table of the last parallel render, in the shape of the paper's
    * Table 3 (empty after a serial render).
@@ -243,6 +260,8 @@ protected:
   int Mode = HYBRID;
   double Threshold = -1;
   int ImageCollection = COLLECT_ON_ROOT;
+  double GlobalBounds[6] = { 1, -1, 1, -1, 1, -1 };
+  bool HasGlobalBounds = false;
 
 private:
   vtkHybridUnstructuredVolumeMapper(const vtkHybridUnstructuredVolumeMapper&) = delete;

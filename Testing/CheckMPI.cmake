@@ -52,6 +52,15 @@ compare(point)
 render(cell serial ${file} --array pressure --cell-data)
 render(cell ${N} ${file} --array pressure --cell-data --threshold 0)
 compare(cell)
+# Empty pieces: one hexahedron (6 tets) over N ranks leaves ranks without cells; a view that
+# sees only part of the mesh leaves ranks whose piece is entirely culled.
+render(tiny serial --dataset enzo --cells 6 --size 40x40 --samples 50 --tf most-dense)
+render(tiny ${N} --dataset enzo --cells 6 --size 40x40 --samples 50 --tf most-dense --split random)
+compare(tiny)
+render(culled serial ${common} --tf most-dense --camera-position 0.25,0.25,2.5 --focal-point 0.25,0.25,0.5 --view-angle 8)
+render(culled ${N} ${common} --tf most-dense --camera-position 0.25,0.25,2.5 --focal-point 0.25,0.25,0.5 --view-angle 8)
+compare(culled)
+
 # The statistics of a parallel run.
 file(READ "${OUT}/enzo-zoom-in-hybrid-${N}.json" json)
 foreach (key mode ranks load_imbalance bytes_sent per_rank)
