@@ -877,27 +877,20 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
         std::max(report.Sampling.PeakSampleBytes, static_cast<int64_t>(s.PeakSampleBytes));
     }
     in.ParallelTable = hvr::DistributedTable(pr);
-    if (pr.Cells.Invalid > 0 && !in.WarnedInvalid)
-    {
-      vtkWarningMacro("Skipped " << pr.Cells.Invalid << " tetrahedra: " << pr.Cells.Degenerate
-                                 << " with zero volume, " << pr.Cells.NonFinite
-                                 << " with non-finite coordinates or scalars, " << pr.Cells.BadIds
-                                 << " with bad point ids.");
-      in.WarnedInvalid = true;
-    }
   }
   else
   {
     report = in.Result.Stats;
-    const hvr::FrameStats& st = in.Result.Stats;
-    if (st.Cells.Invalid > 0 && !in.WarnedInvalid)
-    {
-      vtkWarningMacro("Skipped " << st.Cells.Invalid << " tetrahedra: " << st.Cells.Degenerate
-                                 << " with zero volume, " << st.Cells.NonFinite
-                                 << " with non-finite coordinates or scalars, " << st.Cells.BadIds
-                                 << " with bad point ids.");
-      in.WarnedInvalid = true;
-    }
+  }
+
+  const hvr::AssessStats& cells = parallel ? in.Parallel.Cells : in.Result.Stats.Cells;
+  if (cells.Invalid > 0 && !in.WarnedInvalid)
+  {
+    vtkWarningMacro("Skipped " << cells.Invalid << " tetrahedra: " << cells.Degenerate
+                               << " with zero volume, " << cells.NonFinite
+                               << " with non-finite coordinates or scalars, " << cells.BadIds
+                               << " with bad point ids.");
+    in.WarnedInvalid = true;
   }
 
   // --- Blend into the render window (premultiplied colours over what is drawn).

@@ -287,7 +287,6 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
 
   // --- 5. Large cells to the owners of the tiles they touch.
   t = Now();
-  double commBefore = tc.Seconds;
   std::vector<std::vector<LargeCell>> cellsTo(N);
   for (size_t i = 0; i < nvis && nlarge; ++i)
   {
@@ -338,14 +337,14 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   std::vector<LargeCell> received;
   for (int s = 0; s < static_cast<int>(in.size()); ++s)
   {
+    const size_t before = received.size();
     if (!UnpackCells(in[s].data(), in[s].size(), received, err))
     {
       fail("large cells from rank " + std::to_string(s) + ": " + err);
     }
+    st.CellsReceived += s != rank ? static_cast<double>(received.size() - before) : 0.0;
   }
-  st.CellsReceived = static_cast<double>(received.size());
   st.Seconds[RankStats::ExchangeLC] = Now() - t;
-  (void)commBefore;
 
   // --- 6. Large cells, in image order, inside this rank's tiles.
   t = Now();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -714,25 +715,31 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
   auto binIndex = [&](int tx, int ty, int64_t c) {
     return (static_cast<int64_t>(ty) * tilesX + tx) * chunks + c;
   };
-  pfor(nrec, 4096, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i)
-    {
-      Range g;
-      if (!rangeOf(this->Records[i], g))
+  // Calls visit(bin, cell) for every bin a cell falls in, in parallel over cells.
+  auto forEachBin = [&](const std::function<void(int64_t, int64_t)>& visit) {
+    pfor(nrec, 4096, [&](int64_t b, int64_t e) {
+      for (int64_t i = b; i < e; ++i)
       {
-        continue;
-      }
-      for (int ty = g.ty0; ty <= g.ty1; ++ty)
-      {
-        for (int tx = g.tx0; tx <= g.tx1; ++tx)
+        Range g;
+        if (!rangeOf(this->Records[i], g))
         {
-          for (int64_t c = g.c0; c <= g.c1; ++c)
+          continue;
+        }
+        for (int ty = g.ty0; ty <= g.ty1; ++ty)
+        {
+          for (int tx = g.tx0; tx <= g.tx1; ++tx)
           {
-            counts[binIndex(tx, ty, c) + 1].fetch_add(1, std::memory_order_relaxed);
+            for (int64_t c = g.c0; c <= g.c1; ++c)
+            {
+              visit(binIndex(tx, ty, c), i);
+            }
           }
         }
       }
-    }
+    });
+  };
+  forEachBin([&](int64_t bin, int64_t) {
+    counts[bin + 1].fetch_add(1, std::memory_order_relaxed);
   });
   std::vector<int64_t> offsets(nbins + 1, 0);
   for (int64_t i = 0; i < nbins; ++i)
@@ -741,26 +748,8 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
     counts[i].store(offsets[i], std::memory_order_relaxed);
   }
   std::vector<uint32_t> entries(static_cast<size_t>(offsets[nbins]));
-  pfor(nrec, 4096, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i)
-    {
-      Range g;
-      if (!rangeOf(this->Records[i], g))
-      {
-        continue;
-      }
-      for (int ty = g.ty0; ty <= g.ty1; ++ty)
-      {
-        for (int tx = g.tx0; tx <= g.tx1; ++tx)
-        {
-          for (int64_t c = g.c0; c <= g.c1; ++c)
-          {
-            const int64_t slot = counts[binIndex(tx, ty, c)].fetch_add(1);
-            entries[slot] = static_cast<uint32_t>(i);
-          }
-        }
-      }
-    }
+  forEachBin([&](int64_t bin, int64_t cell) {
+    entries[counts[bin].fetch_add(1)] = static_cast<uint32_t>(cell);
   });
 
   // --- Sampling and partial compositing, parallel over tiles.

@@ -105,13 +105,24 @@ vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n, const double lo[3], const do
   return grid;
 }
 
-void WritePNG(vtkRenderWindow* win, const std::string& file)
+namespace
 {
-  vtkNew<vtkWindowToImageFilter> grab;
+// The window's last frame as RGB, without rendering another.
+vtkSmartPointer<vtkWindowToImageFilter> Grab(vtkRenderWindow* win)
+{
+  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
   grab->SetInput(win);
   grab->SetInputBufferTypeToRGB();
   grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff(); // the frame is already rendered; do not render (and time) another
+  grab->ShouldRerenderOff();
+  grab->Update();
+  return grab;
+}
+} // namespace
+
+void WritePNG(vtkRenderWindow* win, const std::string& file)
+{
+  auto grab = Grab(win);
   vtkNew<vtkPNGWriter> writer;
   writer->SetFileName(file.c_str());
   writer->SetInputConnection(grab->GetOutputPort());
@@ -120,12 +131,7 @@ void WritePNG(vtkRenderWindow* win, const std::string& file)
 
 std::vector<unsigned char> GrabRGB(vtkRenderWindow* win, int& w, int& h)
 {
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(win);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff(); // the frame is already rendered; do not render (and time) another
-  grab->Update();
+  auto grab = Grab(win);
   vtkImageData* img = grab->GetOutput();
   int dims[3];
   img->GetDimensions(dims);
@@ -138,12 +144,7 @@ std::vector<unsigned char> GrabRGB(vtkRenderWindow* win, int& w, int& h)
 bool CompareWithBaseline(vtkRenderWindow* win, const TestArgs& args, const std::string& name,
   int maxDiff)
 {
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(win);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff(); // the frame is already rendered; do not render (and time) another
-  grab->Update();
+  auto grab = Grab(win);
   const std::string current = args.Temporary + "/" + name + ".png";
   vtkNew<vtkPNGWriter> writer;
   writer->SetFileName(current.c_str());
