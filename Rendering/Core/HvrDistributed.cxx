@@ -239,11 +239,17 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   std::vector<double> cost(grid.Count(), 0.0);
   for (size_t i = 0; i < nvis && grid.Count() > 0; ++i)
   {
+    if (!smallMask[i])
+    {
+      // Large cells: their samples move to the owners. Estimated per block from coarse rays
+      // (a bounding box times the depth range would overstate the silhouette's share).
+      sc.AddBlockSamples(mesh, view, depth, static_cast<int64_t>(i), B, 8, cost);
+      continue;
+    }
+    // Small cells: their partials move (about one per covered pixel).
     int x0, y0, x1, y1;
     sc.CellBounds(static_cast<int64_t>(i), x0, y0, x1, y1);
     const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
-    // Large cells: their samples move to the owners; small cells: their partials do.
-    const double work = smallMask[i] ? area : est[i];
     for (int by = y0 / B; by <= y1 / B; ++by)
     {
       for (int bx = x0 / B; bx <= x1 / B; ++bx)
@@ -251,7 +257,7 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
         const Rect r = grid.BlockRect(by * grid.NX + bx);
         const double ov = static_cast<double>(std::min(r.X1 - 1, x1) - std::max(r.X0, x0) + 1) *
           (std::min(r.Y1 - 1, y1) - std::max(r.Y0, y0) + 1);
-        cost[by * grid.NX + bx] += work * ov / area;
+        cost[by * grid.NX + bx] += 0.5 * ov;
       }
     }
   }
@@ -281,6 +287,7 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   so.TileMask = nullptr;
   sc.Sample(mesh, view, tf, depth, so, pfor, pc, ss);
   st.Samples += static_cast<double>(ss.Samples);
+  st.Segments += static_cast<double>(ss.Segments);
   st.PartialsMade += static_cast<double>(ss.Partials);
   st.PeakSampleBytes = std::max(st.PeakSampleBytes, static_cast<double>(ss.PeakSampleBytes));
   st.Seconds[RankStats::SCProcessing] = Now() - t;
@@ -382,6 +389,7 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
     SampleStats lss;
     lc.Sample(lm, view, tf, depth, lo, pfor, lcp, lss);
     st.Samples += static_cast<double>(lss.Samples);
+    st.Segments += static_cast<double>(lss.Segments);
     st.PartialsMade += static_cast<double>(lss.Partials);
     st.PeakSampleBytes = std::max(st.PeakSampleBytes, static_cast<double>(lss.PeakSampleBytes));
   }
@@ -617,6 +625,7 @@ std::string DistributedTable(const DistributedResult& r)
   row("large cells", &RankStats::CellsLarge, " %10.0f");
   row("culled cells", &RankStats::CellsCulled, " %10.0f");
   row("samples", &RankStats::Samples, " %10.0f");
+  row("segments", &RankStats::Segments, " %10.0f");
   row("partials made", &RankStats::PartialsMade, " %10.0f");
   row("partials sent", &RankStats::PartialsSent, " %10.0f");
   row("partials recv", &RankStats::PartialsReceived, " %10.0f");
@@ -672,6 +681,7 @@ std::string DistributedJSONMembers(const DistributedResult& r, Mode mode)
       << static_cast<long long>(s.CellsTotal) << ", \"small\": " << static_cast<long long>(s.CellsSmall)
       << ", \"large\": " << static_cast<long long>(s.CellsLarge) << ", \"culled\": "
       << static_cast<long long>(s.CellsCulled) << "}, \"samples\": " << static_cast<long long>(s.Samples)
+      << ", \"segments\": " << static_cast<long long>(s.Segments)
       << ", \"partials_made\": " << static_cast<long long>(s.PartialsMade)
       << ", \"partials_sent\": " << static_cast<long long>(s.PartialsSent)
       << ", \"partials_received\": " << static_cast<long long>(s.PartialsReceived)

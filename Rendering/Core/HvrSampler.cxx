@@ -657,6 +657,68 @@ int64_t Sampler::EstimatedSamples(int64_t i, const DepthSampling& depth) const
   return static_cast<int64_t>(r.X1 - r.X0 + 1) * (r.Y1 - r.Y0 + 1) * (k1 - k0 + 1);
 }
 
+// Cost of testing one pixel of a cell's bounding box against its faces, in samples.
+constexpr double PixelTestCost = 4.0;
+
+void Sampler::AddBlockSamples(const TetMesh& mesh, const View& view, const DepthSampling& depth,
+  int64_t i, int block, int stride, std::vector<double>& cost) const
+{
+  const CellRecord& r = this->Records[i];
+  TetSetup t;
+  if (depth.Count <= 0 || !t.Init(mesh, this->ViewPoints.data(), r.Id))
+  {
+    return;
+  }
+  const bool ortho = view.Parallel();
+  const int nx = (view.Width() + block - 1) / block;
+  stride = std::max(1, stride);
+  const double zlo = depth.Begin, zhi = depth.Begin + depth.Step * depth.Count;
+  // The rasterizer also visits every pixel of the bounding box once per depth chunk the cell
+  // spans (the face tests), whether the ray hits the cell or not.
+  const int64_t k0 = depth.FirstAtOrAfter(r.ZMin), k1 = depth.LastAtOrBefore(r.ZMax);
+  const double chunks = k1 >= k0 ? static_cast<double>((k1 - k0) / 128 + 1) : 0.0;
+  // One ray at the centre of each stride x stride cell of the bounding box, standing for the
+  // pixels of that cell.
+  for (int cy0 = r.Y0; cy0 <= r.Y1; cy0 += stride)
+  {
+    const int cy1 = std::min(cy0 + stride - 1, r.Y1);
+    const int y = (cy0 + cy1) / 2;
+    const double b = view.RayB(y);
+    for (int cx0 = r.X0; cx0 <= r.X1; cx0 += stride)
+    {
+      const int cx1 = std::min(cx0 + stride - 1, r.X1);
+      const int x = (cx0 + cx1) / 2;
+      const double a = view.RayA(x);
+      const double pixels = static_cast<double>(cx1 - cx0 + 1) * (cy1 - cy0 + 1);
+      double z0 = zlo, z1 = zhi;
+      for (int f = 0; f < 4 && z0 < z1; ++f)
+      {
+        const double* n = t.N[f];
+        const double h0 = ortho ? n[0] * a + n[1] * b - t.D[f] : -t.D[f];
+        const double h1 = ortho ? n[2] : n[0] * a + n[1] * b + n[2];
+        if (h1 > 0)
+        {
+          z0 = std::max(z0, -h0 / h1);
+        }
+        else if (h1 < 0)
+        {
+          z1 = std::min(z1, -h0 / h1);
+        }
+        else if (h0 < 0)
+        {
+          z1 = z0;
+        }
+      }
+      double& slot = cost[static_cast<size_t>(y / block) * nx + x / block];
+      slot += PixelTestCost * chunks * pixels;
+      if (z1 > z0)
+      {
+        slot += (z1 - z0) / depth.Step * pixels;
+      }
+    }
+  }
+}
+
 void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFunction& tf,
   const DepthSampling& depth, const SamplerOptions& options, const ParallelFor& pfor,
   PartialImage& out, SampleStats& stats)

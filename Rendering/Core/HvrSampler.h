@@ -121,6 +121,12 @@ public:
   /// bounding-box pixels x depth samples (used to classify small/large cells).
   int64_t EstimatedSamples(int64_t visibleIndex, const DepthSampling& depth) const;
 
+  /// Adds to cost[b] (one entry per `block`-pixel image block, row-major) an estimate of the
+  /// samples visible cell i takes in block b, from one ray per `stride` x `stride` pixels
+  /// clipped by the cell's faces (no exact tests: an estimate for load balancing).
+  void AddBlockSamples(const TetMesh& mesh, const View& view, const DepthSampling& depth,
+    int64_t visibleIndex, int block, int stride, std::vector<double>& cost) const;
+
 private:
   struct CellRecord
   {
