@@ -301,8 +301,12 @@ def run_mapper(args, binary, mapper, outdir):
     print("== %s: %s" % (mapper, shlex.join(full)), flush=True)
     t0 = time.monotonic()
     try:
+        # pvpython starts an MPI singleton and exports OMPI_*/PMIX_* variables: inherited, they
+        # would make hybrid-render believe mpiexec launched it. Run it without them.
+        env = {k: v for k, v in os.environ.items()
+               if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "ORTE_", "PRTE_", "PMI_"))}
         proc = subprocess.run(full, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                              universal_newlines=True, errors="replace",
+                              universal_newlines=True, errors="replace", env=env,
                               timeout=args.timeout if args.timeout > 0 else None)
         rc, out, err = proc.returncode, proc.stdout, proc.stderr
     except subprocess.TimeoutExpired as e:

@@ -63,6 +63,7 @@ public:
 // log2), minimising  max_i small_i + (sum_i large_i + Alpha * cells_i) / N.
 constexpr int Bins = 64;
 constexpr double Alpha = 64; // sample-equivalents per large cell: setup, transfer, partials
+constexpr double ObjectOrderPreference = 1.15; // required predicted speed-up of the hybrid scheme
 
 int Bin(double est)
 {
@@ -110,8 +111,9 @@ double ChooseThreshold(const std::vector<std::vector<double>>& hist, int N)
     }
   }
   // Prefer object order unless the hybrid scheme wins clearly: it pays for exchanges the
-  // model does not see.
-  if (bestC == Bins - 1 || objectOrder <= 1.03 * best)
+  // model does not see, and the estimates (bounding box x depth) are rough. Measured on the
+  // 1M-cell scene, mid-zoom at 2 ranks: a predicted gain of a few percent turned into a loss.
+  if (bestC == Bins - 1 || objectOrder <= ObjectOrderPreference * best)
   {
     return Inf;
   }
