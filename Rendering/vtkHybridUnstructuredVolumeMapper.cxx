@@ -293,14 +293,7 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
 
   hvr::TetMesh Mesh() const
   {
-    hvr::TetMesh m;
-    m.Points = this->Points.data();
-    m.NumberOfPoints = static_cast<int64_t>(this->Points.size() / 3);
-    m.Tets = this->Tets.data();
-    m.NumberOfTets = static_cast<int64_t>(this->Tets.size() / 4);
-    m.Scalars = this->Scalars.data();
-    m.CellScalars = this->CellScalars;
-    return m;
+    return hvr::MakeTetMesh(this->Points, this->Tets, this->Scalars, this->CellScalars);
   }
 };
 

@@ -376,12 +376,7 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
         scal[4 * i + k] = received[i].Scalars[k];
       }
     }
-    TetMesh lm;
-    lm.Points = pts.data();
-    lm.NumberOfPoints = static_cast<int64_t>(4 * received.size());
-    lm.Tets = tets.data();
-    lm.NumberOfTets = static_cast<int64_t>(received.size());
-    lm.Scalars = scal.data();
+    const TetMesh lm = MakeTetMesh(pts, tets, scal, false);
     Sampler lc;
     AssessStats las;
     lc.Assess(lm, view, tf, all, pfor, las);

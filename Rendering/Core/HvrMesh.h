@@ -3,6 +3,7 @@
 #define HvrMesh_h
 
 #include <cstdint>
+#include <vector>
 
 namespace hvr
 {
@@ -15,6 +16,21 @@ struct TetMesh
   const float* Scalars = nullptr; ///< one value per point, or per tet if CellScalars
   bool CellScalars = false;
 };
+
+/// A view of arrays owned elsewhere: 3 doubles per point, 4 ids per tet, one scalar per point
+/// (or per tet with cellScalars).
+inline TetMesh MakeTetMesh(const std::vector<double>& points, const std::vector<int64_t>& tets,
+  const std::vector<float>& scalars, bool cellScalars)
+{
+  TetMesh m;
+  m.Points = points.data();
+  m.NumberOfPoints = static_cast<int64_t>(points.size() / 3);
+  m.Tets = tets.data();
+  m.NumberOfTets = static_cast<int64_t>(tets.size() / 4);
+  m.Scalars = scalars.data();
+  m.CellScalars = cellScalars;
+  return m;
+}
 } // namespace hvr
 
 #endif
