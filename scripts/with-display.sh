@@ -6,4 +6,6 @@ if [ -n "${DISPLAY:-}" ]; then
   exec "$@"
 fi
 # A random starting display number avoids races with other xvfb-run instances.
-exec xvfb-run -a -n $((100 + RANDOM % 800)) -s "-screen 0 1280x1024x24" "$@"
+# -noreset: an X server regenerates when its last client disconnects, and a test connecting
+# during that (ctest -j2 starts and ends many clients) fails with "bad X server connection".
+exec xvfb-run -a -n $((100 + RANDOM % 800)) -s "-screen 0 1280x1024x24 -noreset" "$@"
