@@ -863,7 +863,8 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
       report.Cells.CulledOpacity += static_cast<int64_t>(s.CulledOpacity);
       report.Cells.Invalid += static_cast<int64_t>(s.CellsInvalid);
       report.Cells.Visible += static_cast<int64_t>(s.CellsSmall + s.CellsLarge);
-      report.Sampling.CellsSampled += static_cast<int64_t>(s.CellsSmall + s.CellsLarge);
+      report.Sampling.CellsSampled += static_cast<int64_t>(s.CellsSampled);
+      report.Sampling.Segments += static_cast<int64_t>(s.Segments);
       report.Sampling.Samples += static_cast<int64_t>(s.Samples);
       report.Sampling.Partials += static_cast<int64_t>(s.PartialsMade);
       report.Sampling.PeakSampleBytes =

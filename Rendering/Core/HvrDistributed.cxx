@@ -290,6 +290,7 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   sc.Sample(mesh, view, tf, depth, so, pfor, pc, ss);
   st.Samples += static_cast<double>(ss.Samples);
   st.Segments += static_cast<double>(ss.Segments);
+  st.CellsSampled = static_cast<double>(ss.CellsSampled + nlarge);
   st.PartialsMade += static_cast<double>(ss.Partials);
   st.PeakSampleBytes = std::max(st.PeakSampleBytes, static_cast<double>(ss.PeakSampleBytes));
   st.Seconds[RankStats::SCProcessing] = Now() - t;

@@ -64,6 +64,7 @@ struct RankStats
   double Busy = 0; ///< Total minus the time spent waiting in communication
   double CellsTotal = 0, CellsSmall = 0, CellsLarge = 0, CellsCulled = 0, CellsInvalid = 0;
   double CulledFrustum = 0, CulledOpacity = 0;
+  double CellsSampled = 0; ///< small cells that took a sample + large cells sent to owners
   double Samples = 0, Segments = 0, PartialsMade = 0, PartialsSent = 0, PartialsReceived = 0;
   double CellsSent = 0, CellsReceived = 0, BytesSent = 0, BytesReceived = 0;
   double PeakSampleBytes = 0, OwnedPixels = 0;
