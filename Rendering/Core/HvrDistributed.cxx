@@ -245,7 +245,7 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
     {
       // Large cells: their samples move to the owners. Estimated per block from coarse rays
       // (a bounding box times the depth range would overstate the silhouette's share).
-      sc.AddBlockSamples(mesh, view, depth, static_cast<int64_t>(i), B, 8, cost);
+      sc.AddBlockSamples(mesh, view, depth, static_cast<int64_t>(i), B, 8, options.ChunkDepth, cost);
       continue;
     }
     // Small cells: their partials move (about one per covered pixel).

@@ -661,7 +661,7 @@ int64_t Sampler::EstimatedSamples(int64_t i, const DepthSampling& depth) const
 constexpr double PixelTestCost = 4.0;
 
 void Sampler::AddBlockSamples(const TetMesh& mesh, const View& view, const DepthSampling& depth,
-  int64_t i, int block, int stride, std::vector<double>& cost) const
+  int64_t i, int block, int stride, int chunkDepth, std::vector<double>& cost) const
 {
   const CellRecord& r = this->Records[i];
   TetSetup t;
@@ -676,7 +676,8 @@ void Sampler::AddBlockSamples(const TetMesh& mesh, const View& view, const Depth
   // The rasterizer also visits every pixel of the bounding box once per depth chunk the cell
   // spans (the face tests), whether the ray hits the cell or not.
   const int64_t k0 = depth.FirstAtOrAfter(r.ZMin), k1 = depth.LastAtOrBefore(r.ZMax);
-  const double chunks = k1 >= k0 ? static_cast<double>((k1 - k0) / 128 + 1) : 0.0;
+  const int64_t K = std::max(1, chunkDepth);
+  const double chunks = k1 >= k0 ? static_cast<double>(k1 / K - k0 / K + 1) : 0.0;
   // One ray at the centre of each stride x stride cell of the bounding box, standing for the
   // pixels of that cell.
   for (int cy0 = r.Y0; cy0 <= r.Y1; cy0 += stride)

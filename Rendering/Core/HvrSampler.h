@@ -125,7 +125,7 @@ public:
   /// samples visible cell i takes in block b, from one ray per `stride` x `stride` pixels
   /// clipped by the cell's faces (no exact tests: an estimate for load balancing).
   void AddBlockSamples(const TetMesh& mesh, const View& view, const DepthSampling& depth,
-    int64_t visibleIndex, int block, int stride, std::vector<double>& cost) const;
+    int64_t visibleIndex, int block, int stride, int chunkDepth, std::vector<double>& cost) const;
 
 private:
   struct CellRecord
