@@ -427,7 +427,6 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   vtkUnstructuredGridBase* input = this->GetInput();
-  bool localOk = true;
   if (!input)
   {
     vtkErrorMacro("No input to render.");
@@ -502,7 +501,7 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     in.Tets.clear();
     in.Scalars.clear();
   }
-  this->RenderPrepared(ren, vol, tStart, parallel, localOk);
+  this->RenderPrepared(ren, vol, tStart, parallel);
 }
 
 void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
@@ -652,7 +651,7 @@ void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
 }
 
 void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
-  vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel, bool localOk)
+  vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel)
 {
   Internals& in = *this->Internal;
   vtkMultiProcessController* controller = this->Controller;
@@ -696,7 +695,7 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   // image size, a usable camera, and the reduced clipping and scalar ranges.
   if (parallel)
   {
-    double agree[9] = { localOk && viewOk ? 1.0 : 0.0, static_cast<double>(width),
+    double agree[9] = { viewOk ? 1.0 : 0.0, static_cast<double>(width),
       -static_cast<double>(width), static_cast<double>(height), -static_cast<double>(height),
       hc.Near, -hc.Far, range[0], -range[1] };
     double out[9];

@@ -269,7 +269,7 @@ private:
 
   void BuildTetrahedra(
     vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol);
-  void RenderPrepared(vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel, bool localOk);
+  void RenderPrepared(vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
