@@ -15,9 +15,9 @@
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkOutputWindow.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPoints.h"
-#include "vtkRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSMPTools.h"
@@ -28,6 +28,7 @@
 #include "vtkVolumeProperty.h"
 
 #include "HvrDistributed.h"
+#include "HvrImageDraw.h"
 #include "HvrFrame.h"
 #include "HvrStatsReport.h"
 #include "HvrTetrahedralize.h"
@@ -277,7 +278,7 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   bool HasRange = false;
 
   hvr::TransferFunction TF;
-  vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
+  HvrImageDraw Display;
   std::vector<unsigned char> Image;
   std::vector<float> DepthLimit;
   hvr::FrameResult Result;
@@ -301,12 +302,6 @@ vtkHybridUnstructuredVolumeMapper::vtkHybridUnstructuredVolumeMapper()
   : Internal(new Internals)
 {
   this->SetController(vtkMultiProcessController::GetGlobalController());
-  this->Internal->Display = vtkSmartPointer<vtkRayCastImageDisplayHelper>::Take(
-    vtkRayCastImageDisplayHelper::New());
-  if (this->Internal->Display)
-  {
-    this->Internal->Display->PreMultipliedColorsOn();
-  }
 }
 
 vtkHybridUnstructuredVolumeMapper::~vtkHybridUnstructuredVolumeMapper()
@@ -367,10 +362,7 @@ const char* vtkHybridUnstructuredVolumeMapper::GetLastParallelStatisticsTable()
 
 void vtkHybridUnstructuredVolumeMapper::ReleaseGraphicsResources(vtkWindow* w)
 {
-  if (this->Internal->Display)
-  {
-    this->Internal->Display->ReleaseGraphicsResources(w);
-  }
+  this->Internal->Display.ReleaseGraphicsResources(w);
 }
 
 const char* vtkHybridUnstructuredVolumeMapper::GetLastFrameStatistics()
@@ -900,13 +892,11 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   {
     in.Result.RGBA = *image; // GetLastImage returns what was drawn
   }
-  if (in.Display && !ren->GetRenderWindow()->GetAbortRender())
+  if (!ren->GetRenderWindow()->GetAbortRender())
   {
-    int size[2] = { width, height };
-    int origin[2] = { 0, 0 };
-    // Drawn at the near plane: occlusion by opaque geometry is already in the image (the rays
-    // stopped at the z-buffer), so the quad must not be depth-tested against it.
-    in.Display->RenderTexture(vol, ren, size, size, size, origin, 1e-6f, in.Image.data());
+    // Occlusion by opaque geometry is already in the image (the rays stopped at the
+    // z-buffer), so the image is blended without a depth test.
+    in.Display.Draw(ren, width, height, in.Image.data());
   }
   in.DrawSeconds = Now() - tDraw;
   in.FrameSeconds = Now() - tStart - in.PrepareSeconds;
@@ -925,6 +915,15 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
     : SerialMembers(report, this->Mode == OBJECT_ORDER ? "object-order" : "hybrid");
   in.JSON = hvr::StatsToJSON(report, extra, members);
   in.Table = hvr::StatsTable(report);
+  if (this->LogStatistics && (!parallel || controller->GetLocalProcessId() == 0))
+  {
+    std::string text = in.Table;
+    if (parallel)
+    {
+      text += "\n" + in.ParallelTable;
+    }
+    vtkOutputWindowDisplayText(text.c_str());
+  }
 }
 
 void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
@@ -937,4 +936,5 @@ void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TransferFunctionTableSize: " << this->TransferFunctionTableSize << "\n";
   os << indent << "TileSize: " << this->TileSize << "\n";
   os << indent << "ChunkDepth: " << this->ChunkDepth << "\n";
+  os << indent << "LogStatistics: " << this->LogStatistics << "\n";
 }

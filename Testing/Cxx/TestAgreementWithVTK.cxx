@@ -12,6 +12,10 @@
 //    (measured: it overestimates the opacity by up to 0.08 on this scene, while ours is
 //    within 1e-3), so the test asserts that ours is the closer of the two to the exact
 //    answer at every checked pixel and bounds the difference loosely (mean <= 3/255).
+// 4. Our window holds our image pixel for pixel (max 1/255 over a black background, i.e.
+//    rounding only). VTK's display helper, which draws VTK's mapper's image, maps it with
+//    half-texel insets and linear filtering (a resampling, up to half a pixel off at the
+//    edges), so for 2./3. our image is put through that same resampling before comparing.
 #include "HvrVTKTestUtilities.h"
 #include "vtkHybridUnstructuredVolumeMapper.h"
 
@@ -173,6 +177,42 @@ Rendered RenderWith(vtkUnstructuredGridVolumeMapper* mapper, vtkUnstructuredGrid
   return r;
 }
 
+// Our premultiplied image as VTK's ray-cast display helper would draw it over black: texture
+// coordinates inset by half a texel, linear filtering, i.e. pixel i samples the continuous
+// texel index (i + 0.5) (n - 1) / n in each direction.
+std::vector<unsigned char> AsDrawnByVTKHelper(vtkFloatArray* img, int w, int h)
+{
+  std::vector<unsigned char> out(3 * static_cast<size_t>(w) * h);
+  auto axis = [](int i, int n, int& j0, double& f) {
+    const double u = (i + 0.5) * (n - 1) / n;
+    j0 = std::min(static_cast<int>(std::floor(u)), n - 2);
+    f = u - j0;
+  };
+  for (int y = 0; y < h; ++y)
+  {
+    int y0;
+    double fy;
+    axis(y, h, y0, fy);
+    for (int x = 0; x < w; ++x)
+    {
+      int x0;
+      double fx;
+      axis(x, w, x0, fx);
+      for (int c = 0; c < 3; ++c)
+      {
+        auto at = [&](int xx, int yy) {
+          const double v = img->GetComponent(static_cast<vtkIdType>(yy) * w + xx, c);
+          return std::round(std::min(1.0, std::max(0.0, v)) * 255.0); // the 8-bit texture
+        };
+        const double v = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+          fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+        out[3 * (static_cast<size_t>(y) * w + x) + c] = static_cast<unsigned char>(std::lround(v));
+      }
+    }
+  }
+  return out;
+}
+
 struct Diff
 {
   double Mean = 0, Signed = 0;
@@ -318,8 +358,21 @@ int TestAgreementWithVTK(int argc, char* argv[])
     }
     check(worstOurs < 2e-3, name + ": opacity within 2e-3 of the exact integral");
 
-    // 2./3. Agreement with VTK's mapper.
-    const Diff d = Compare(a.RGB, b.RGB);
+    // 4. Our window is our image, pixel for pixel.
+    {
+      std::vector<unsigned char> exact(a.RGB.size());
+      for (size_t i = 0; i < exact.size(); ++i)
+      {
+        const double v = oursAlpha->GetComponent(static_cast<vtkIdType>(i / 3), static_cast<int>(i % 3));
+        exact[i] = static_cast<unsigned char>(std::lround(std::min(1.0, std::max(0.0, v)) * 255.0));
+      }
+      const Diff e = Compare(a.RGB, exact);
+      std::cout << name << ": window vs last image: max " << e.Max << "/255\n";
+      check(e.Max <= 1, name + ": the window holds the image pixel for pixel (max <= 1/255)");
+    }
+
+    // 2./3. Agreement with VTK's mapper (ours resampled as VTK's helper draws VTK's image).
+    const Diff d = Compare(AsDrawnByVTKHelper(oursAlpha, w, h), b.RGB);
     std::cout << name << " vs vtkUnstructuredGridVolumeRayCastMapper: mean " << d.Mean
               << "/255 (signed " << d.Signed << "), p99 " << d.P99 << "/255, max " << d.Max << "/255\n";
     if (!varying)

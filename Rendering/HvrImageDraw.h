@@ -1,0 +1,33 @@
+// Draws the mapper's premultiplied RGBA image into the current renderer's viewport, one
+// texel per pixel (nearest filtering, texel centres on pixel centres). VTK's ray-cast display
+// helper maps the image with half-texel insets and linear filtering, which resamples it
+// (up to half a pixel off at the edges); with per-rank tiles composited by IceT, that
+// resampling leaks a rank's zero pixels into its neighbour's tile edge.
+#ifndef HvrImageDraw_h
+#define HvrImageDraw_h
+
+#include "vtkNew.h"
+#include "vtkOpenGLHelper.h"
+
+class vtkRenderer;
+class vtkTextureObject;
+class vtkWindow;
+
+class HvrImageDraw
+{
+public:
+  HvrImageDraw();
+  ~HvrImageDraw();
+  /// Blends `rgba` (width x height, row 0 at the bottom) over the viewport with
+  /// premultiplied "over"; no depth test, no depth writes. False when no OpenGL window.
+  bool Draw(vtkRenderer* ren, int width, int height, const unsigned char* rgba);
+  void ReleaseGraphicsResources(vtkWindow* w);
+
+private:
+  vtkNew<vtkTextureObject> Texture;
+  vtkOpenGLHelper Quad;
+  HvrImageDraw(const HvrImageDraw&) = delete;
+  void operator=(const HvrImageDraw&) = delete;
+};
+
+#endif
