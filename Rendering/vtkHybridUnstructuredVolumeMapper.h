@@ -170,6 +170,16 @@ public:
 
   ///@{
   /**
+   * When on, every render prints its statistics table (and, in parallel, the per-rank table)
+   * on rank 0 through vtkOutputWindow. Default off.
+   */
+  vtkSetMacro(LogStatistics, bool);
+  vtkGetMacro(LogStatistics, bool);
+  vtkBooleanMacro(LogStatistics, bool);
+  ///@}
+
+  ///@{
+  /**
    * The processes that render together. Default: vtkMultiProcessController's global
    * controller (serial rendering if there is none or it has one process).
    */
@@ -260,6 +270,7 @@ protected:
   int Mode = HYBRID;
   double Threshold = -1;
   int ImageCollection = COLLECT_ON_ROOT;
+  bool LogStatistics = false;
   double GlobalBounds[6] = { 1, -1, 1, -1, 1, -1 };
   bool HasGlobalBounds = false;
 
