@@ -1,5 +1,6 @@
 add_subdirectory(Core)
 add_subdirectory(Cxx)
+add_subdirectory(GUI)
 
 # ---- The ParaView plugin: loads in pvbatch and in the GUI.
 set(_hvr_plugin "$<TARGET_FILE:HybridVolume>")

@@ -1,0 +1,189 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="HybridVolumeRepresentation"
+                         class="vtkHybridVolumeRepresentation"
+                         processes="client|renderserver|dataserver">
+      <Documentation>
+        Distributed hybrid ray casting of unstructured grids on the data's own decomposition:
+        no redistribution, each rank renders its own piece collectively.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <DataTypeDomain name="input_type" composite_data_supported="1">
+          <DataType value="vtkUnstructuredGridBase" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array_any" />
+      </InputProperty>
+      <IntVectorProperty name="Visibility" command="SetVisibility"
+                         default_values="1" number_of_elements="1">
+        <BooleanDomain name="bool" />
+      </IntVectorProperty>
+      <IntVectorProperty name="ForceUseCache" command="SetForceUseCache"
+                         default_values="0" is_internal="1" number_of_elements="1">
+        <BooleanDomain name="bool" />
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ForcedCacheKey" command="SetForcedCacheKey"
+                            default_values="none" is_internal="1" number_of_elements="1">
+        <DoubleRangeDomain name="range" />
+      </DoubleVectorProperty>
+      <StringVectorProperty name="ColorArrayName" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" no_custom_default="1"
+                            number_of_elements="5">
+        <RepresentedArrayListDomain name="array_list" input_domain_name="input_array_any">
+          <RequiredProperties>
+            <Property function="Input" name="Input" />
+          </RequiredProperties>
+        </RepresentedArrayListDomain>
+      </StringVectorProperty>
+      <ProxyProperty name="LookupTable" command="SetColor">
+        <ProxyGroupDomain name="groups">
+          <Group name="transfer_functions" />
+        </ProxyGroupDomain>
+      </ProxyProperty>
+      <ProxyProperty name="ScalarOpacityFunction" command="SetScalarOpacity">
+        <ProxyGroupDomain name="groups">
+          <Group name="piecewise_functions" />
+        </ProxyGroupDomain>
+      </ProxyProperty>
+      <DoubleVectorProperty name="ScalarOpacityUnitDistance"
+                            command="SetScalarOpacityUnitDistance"
+                            default_values="1" number_of_elements="1">
+        <BoundsDomain name="bounds" mode="approximate_cell_length">
+          <RequiredProperties>
+            <Property function="Input" name="Input" />
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>
+          Distance over which a constant opacity equals the opacity function's value (the
+          same setting as the Volume representation's).
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Position" command="SetPosition"
+                            default_values="0 0 0" number_of_elements="3">
+        <DoubleRangeDomain name="range" />
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Scale" command="SetScale"
+                            default_values="1 1 1" number_of_elements="3">
+        <DoubleRangeDomain name="range" />
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Orientation" command="SetOrientation"
+                            default_values="0 0 0" number_of_elements="3">
+        <DoubleRangeDomain name="range" />
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Origin" command="SetOrigin"
+                            default_values="0 0 0" number_of_elements="3">
+        <DoubleRangeDomain name="range" />
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Pickable" command="SetPickable"
+                         default_values="1" number_of_elements="1">
+        <BooleanDomain name="bool" />
+        <Hints><NoDefault /></Hints>
+      </IntVectorProperty>
+
+      <!-- The renderer's own settings (exposed on the display with a Hybrid prefix). -->
+      <IntVectorProperty name="HybridMode" command="SetMode" label="Mode"
+                         default_values="1" number_of_elements="1">
+        <EnumerationDomain name="enum">
+          <Entry text="Hybrid" value="1" />
+          <Entry text="Object order" value="0" />
+        </EnumerationDomain>
+        <Documentation>
+          Hybrid: small cells are sampled where they live, large cells are sent to the ranks
+          owning the image tiles they cover. Object order: every cell is sampled on its own
+          rank (the baseline).
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="HybridSamplesPerRay" command="SetSamplesPerRay"
+                         label="Samples Per Ray" default_values="512" number_of_elements="1">
+        <IntRangeDomain name="range" min="1" max="8192" />
+        <Documentation>
+          Samples along a ray crossing the whole visible depth of the mesh (still renders).
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="HybridInteractiveSamplesPerRay"
+                         command="SetInteractiveSamplesPerRay"
+                         label="Interactive Samples Per Ray" default_values="128"
+                         number_of_elements="1" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="8192" />
+        <Documentation>
+          Samples per ray of interactive (level-of-detail) renders, e.g. while rotating.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="HybridAutomaticThreshold" command="SetAutomaticThreshold"
+                         label="Automatic Cell Size Threshold" default_values="1"
+                         number_of_elements="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Choose the large-cell threshold from a cost model each frame (object order unless
+          the hybrid scheme is predicted clearly faster).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="HybridCellSizeThreshold" command="SetCellSizeThreshold"
+                            label="Cell Size Threshold" default_values="1000"
+                            number_of_elements="1">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          A cell is large when it covers more than this many estimated samples (0: every
+          cell is large, pure image order).
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                   property="HybridAutomaticThreshold" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="HybridNumberOfThreads" command="SetNumberOfThreads"
+                         label="Threads" default_values="0" number_of_elements="1">
+        <IntRangeDomain name="range" min="0" max="1024" />
+        <Documentation>Threads per rank (0: all available).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="HybridLogStatistics" command="SetLogStatistics"
+                         label="Log Statistics" default_values="0" number_of_elements="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Print each render's phase times, counters and per-rank load imbalance (rank 0).
+        </Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="HybridLastFrameStatistics"
+                            command="GetLastFrameStatistics"
+                            information_only="1" number_of_elements="1">
+        <Documentation>Statistics of the last render as JSON (from rank 0).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="HybridLastFrameStatisticsTable"
+                            command="GetLastFrameStatisticsTable"
+                            information_only="1" number_of_elements="1">
+        <Documentation>Statistics of the last render as a table (from rank 0).</Documentation>
+      </StringVectorProperty>
+    </RepresentationProxy>
+
+    <Extension name="UnstructuredGridRepresentation">
+      <RepresentationType subproxy="HybridVolumeRepresentation" text="Hybrid Volume" />
+      <SubProxy>
+        <Proxy name="HybridVolumeRepresentation" proxygroup="representations"
+               proxyname="HybridVolumeRepresentation" />
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Hybrid Volume">
+            <Property name="HybridMode" />
+            <Property name="HybridSamplesPerRay" />
+            <Property name="HybridInteractiveSamplesPerRay" />
+            <Property name="HybridAutomaticThreshold" />
+            <Property name="HybridCellSizeThreshold" />
+            <Property name="HybridNumberOfThreads" />
+            <Property name="ScalarOpacityUnitDistance"
+                      exposed_name="HybridScalarOpacityUnitDistance" />
+            <Property name="HybridLogStatistics" />
+            <Property name="HybridLastFrameStatistics" />
+            <Property name="HybridLastFrameStatisticsTable" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Hybrid Volume" />
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+  </ProxyGroup>
+</ServerManagerConfiguration>

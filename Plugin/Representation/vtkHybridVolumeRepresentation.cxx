@@ -1,0 +1,328 @@
+#include "vtkHybridVolumeRepresentation.h"
+
+#include "vtkAppendFilter.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataObject.h"
+#include "vtkDataSet.h"
+#include "vtkHybridUnstructuredVolumeMapper.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
+#include "vtkObjectFactory.h"
+#include "vtkOutlineSource.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <vector>
+
+vtkStandardNewMacro(vtkHybridVolumeRepresentation);
+
+namespace
+{
+// One unstructured grid of this rank's piece: the grid itself, or the dataset leaves of a
+// composite input appended (points not merged: leaves of one piece keep their own points).
+vtkSmartPointer<vtkUnstructuredGrid> LocalGrid(vtkDataObject* input, int& skipped)
+{
+  skipped = 0;
+  if (auto ug = vtkUnstructuredGrid::SafeDownCast(input))
+  {
+    vtkNew<vtkUnstructuredGrid> copy;
+    copy->ShallowCopy(ug);
+    return copy;
+  }
+  std::vector<vtkDataSet*> leaves;
+  if (auto cd = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(cd->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      auto ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+      if (ds && ds->GetNumberOfCells() > 0)
+      {
+        leaves.push_back(ds);
+      }
+      else if (!ds && it->GetCurrentDataObject())
+      {
+        ++skipped;
+      }
+    }
+  }
+  else if (auto ds = vtkDataSet::SafeDownCast(input))
+  {
+    leaves.push_back(ds); // e.g. a vtkUnstructuredGridBase that is not a vtkUnstructuredGrid
+  }
+  vtkNew<vtkUnstructuredGrid> out;
+  if (leaves.size() == 1 && vtkUnstructuredGrid::SafeDownCast(leaves[0]))
+  {
+    out->ShallowCopy(leaves[0]);
+  }
+  else if (!leaves.empty())
+  {
+    vtkNew<vtkAppendFilter> append;
+    append->MergePointsOff();
+    for (vtkDataSet* ds : leaves)
+    {
+      append->AddInputData(ds);
+    }
+    append->Update();
+    out->ShallowCopy(append->GetOutput());
+  }
+  return out;
+}
+}
+
+vtkHybridVolumeRepresentation::vtkHybridVolumeRepresentation()
+{
+  this->Mapper->SetImageCollection(vtkHybridUnstructuredVolumeMapper::COLLECT_NONE);
+  this->StillSamplesPerRay = this->Mapper->GetSamplesPerRay();
+  this->LocalGrid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  this->Actor->SetMapper(this->Mapper);
+  this->Actor->SetEnableLOD(0);
+}
+
+vtkHybridVolumeRepresentation::~vtkHybridVolumeRepresentation() = default;
+
+int vtkHybridVolumeRepresentation::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGridBase");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkHybridVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkMath::UninitializeBounds(this->DataBounds);
+  this->DataSize = 0;
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+  if (inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    int skipped = 0;
+    grid = ::LocalGrid(vtkDataObject::GetData(inputVector[0], 0), skipped);
+    if (skipped > 0)
+    {
+      vtkWarningMacro("Hybrid Volume renders datasets only; skipped " << skipped
+                                                                      << " non-dataset blocks.");
+    }
+  }
+  if (!grid)
+  {
+    grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  }
+  this->LocalGrid = grid;
+  if (grid->GetNumberOfCells() > 0)
+  {
+    grid->GetBounds(this->DataBounds);
+    this->DataSize = grid->GetActualMemorySize();
+    this->OutlineSource->SetBounds(this->DataBounds);
+  }
+  else
+  {
+    // An empty piece still takes part in every collective render.
+    this->OutlineSource->SetBounds(0, 0, 0, 0, 0, 0);
+  }
+  this->OutlineSource->Update();
+  this->WarnedNoArray = false;
+  return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+int vtkHybridVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    // The view only gets the outline (and the true size for its LOD and remote-rendering
+    // decisions); the cells stay where the reader put them.
+    vtkPVRenderView::SetPiece(
+      inInfo, this, this->OutlineSource->GetOutputDataObject(0), this->DataSize);
+    outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
+    vtkNew<vtkMatrix4x4> matrix;
+    this->Actor->GetMatrix(matrix);
+    vtkPVRenderView::SetGeometryBounds(inInfo, this, this->DataBounds, matrix);
+    // This rank's bounds are its region for ordered compositing; other representations'
+    // redistributable data is moved to match, ours never is.
+    vtkPVRenderView::SetOrderedCompositingConfiguration(
+      inInfo, this, vtkPVRenderView::USE_BOUNDS_FOR_REDISTRIBUTION, this->DataBounds);
+    vtkPVRenderView::SetRequiresDistributedRendering(inInfo, this, true);
+  }
+  else if (request_type == vtkPVView::REQUEST_UPDATE_LOD())
+  {
+    vtkPVRenderView::SetPieceLOD(
+      inInfo, this, this->OutlineSource->GetOutputDataObject(0), this->DataSize);
+    vtkPVRenderView::SetRequiresDistributedRenderingLOD(inInfo, this, true);
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    this->UpdateMapperParameters(inInfo->Has(vtkPVRenderView::USE_LOD()) != 0);
+    // Collective (every rendering rank gets this request): afterwards every rank reports the
+    // whole mesh's bounds, so IceT and culling treat the prop alike on all ranks.
+    this->Mapper->UpdateGlobalBounds();
+  }
+  return 1;
+}
+
+void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
+{
+  vtkHybridUnstructuredVolumeMapper* mapper = this->Mapper;
+  const char* arrayName = nullptr;
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  if (info && info->Has(vtkDataObject::FIELD_ASSOCIATION()) &&
+    info->Has(vtkDataObject::FIELD_NAME()))
+  {
+    arrayName = info->Get(vtkDataObject::FIELD_NAME());
+    association = info->Get(vtkDataObject::FIELD_ASSOCIATION());
+  }
+  const bool hasArray = arrayName && *arrayName;
+  if (!hasArray && !this->WarnedNoArray && this->LocalGrid->GetNumberOfCells() > 0)
+  {
+    vtkWarningMacro("Hybrid Volume needs an array to color by (point or cell data); choose "
+                    "one in the Coloring combo box. Nothing is drawn until then.");
+    this->WarnedNoArray = true;
+  }
+  mapper->SelectScalarArray(hasArray ? arrayName : "");
+  mapper->SetScalarMode(association == vtkDataObject::FIELD_ASSOCIATION_CELLS
+      ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+      : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  mapper->SetSamplesPerRay(interactive
+      ? std::min(this->InteractiveSamplesPerRay, this->StillSamplesPerRay)
+      : this->StillSamplesPerRay);
+  mapper->SetThreshold(this->AutomaticThreshold ? -1.0 : this->CellSizeThreshold);
+  // The mapper only assembles the whole image when it is the only renderer; with several
+  // ranks, IceT composites the disjoint tiles each rank draws.
+  mapper->SetImageCollection(vtkHybridUnstructuredVolumeMapper::COLLECT_NONE);
+  if (mapper->GetInput() != this->LocalGrid.GetPointer())
+  {
+    mapper->SetInputDataObject(this->LocalGrid);
+  }
+  // Without an array nothing is drawn on any rank (the same decision everywhere, since the
+  // array selection is the same property on every rank).
+  this->Actor->SetMapper(hasArray ? mapper : nullptr);
+  this->Actor->SetEnableLOD(0);
+}
+
+bool vtkHybridVolumeRepresentation::AddToView(vtkView* view)
+{
+  vtkPVRenderView* rview = vtkPVRenderView::SafeDownCast(view);
+  if (rview)
+  {
+    rview->GetRenderer()->AddActor(this->Actor);
+    return this->Superclass::AddToView(view);
+  }
+  return false;
+}
+
+bool vtkHybridVolumeRepresentation::RemoveFromView(vtkView* view)
+{
+  vtkPVRenderView* rview = vtkPVRenderView::SafeDownCast(view);
+  if (rview)
+  {
+    rview->GetRenderer()->RemoveActor(this->Actor);
+    return this->Superclass::RemoveFromView(view);
+  }
+  return false;
+}
+
+void vtkHybridVolumeRepresentation::SetMode(int mode)
+{
+  this->Mapper->SetMode(mode);
+}
+
+int vtkHybridVolumeRepresentation::GetMode()
+{
+  return this->Mapper->GetMode();
+}
+
+void vtkHybridVolumeRepresentation::SetSamplesPerRay(int samples)
+{
+  this->StillSamplesPerRay = std::max(1, samples);
+}
+
+int vtkHybridVolumeRepresentation::GetSamplesPerRay()
+{
+  return this->StillSamplesPerRay;
+}
+
+void vtkHybridVolumeRepresentation::SetNumberOfThreads(int threads)
+{
+  this->Mapper->SetNumberOfThreads(threads);
+}
+
+int vtkHybridVolumeRepresentation::GetNumberOfThreads()
+{
+  return this->Mapper->GetNumberOfThreads();
+}
+
+void vtkHybridVolumeRepresentation::SetEarlyRayTerminationOpacity(double opacity)
+{
+  this->Mapper->SetEarlyRayTerminationOpacity(opacity);
+}
+
+void vtkHybridVolumeRepresentation::SetAutomaticThreshold(bool automatic)
+{
+  // Render-time settings: no Modified(), which would re-execute the representation.
+  this->AutomaticThreshold = automatic;
+}
+
+void vtkHybridVolumeRepresentation::SetCellSizeThreshold(double threshold)
+{
+  this->CellSizeThreshold = std::max(0.0, threshold);
+}
+
+void vtkHybridVolumeRepresentation::SetLogStatistics(bool log)
+{
+  this->Mapper->SetLogStatistics(log);
+}
+
+bool vtkHybridVolumeRepresentation::GetLogStatistics()
+{
+  return this->Mapper->GetLogStatistics();
+}
+
+const char* vtkHybridVolumeRepresentation::GetLastFrameStatistics()
+{
+  return this->Mapper->GetLastFrameStatistics();
+}
+
+const char* vtkHybridVolumeRepresentation::GetLastFrameStatisticsTable()
+{
+  const char* table = this->Mapper->GetLastFrameStatisticsTable();
+  const char* parallel = this->Mapper->GetLastParallelStatisticsTable();
+  this->StatisticsTable = table ? table : "";
+  if (parallel && *parallel)
+  {
+    this->StatisticsTable += "\n";
+    this->StatisticsTable += parallel;
+  }
+  return this->StatisticsTable.c_str();
+}
+
+vtkHybridUnstructuredVolumeMapper* vtkHybridVolumeRepresentation::GetMapper()
+{
+  return this->Mapper;
+}
+
+void vtkHybridVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "InteractiveSamplesPerRay: " << this->InteractiveSamplesPerRay << "\n";
+  os << indent << "SamplesPerRay: " << this->StillSamplesPerRay << "\n";
+  os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
+  os << indent << "CellSizeThreshold: " << this->CellSizeThreshold << "\n";
+  os << indent << "Mapper:\n";
+  this->Mapper->PrintSelf(os, indent.GetNextIndent());
+}

@@ -1,0 +1,124 @@
+/**
+ * @class vtkHybridVolumeRepresentation
+ * @brief ParaView representation "Hybrid Volume": vtkHybridUnstructuredVolumeMapper on the
+ * data's own decomposition.
+ *
+ * Each rendering rank renders its own piece of the unstructured grid (or of the unstructured
+ * leaves of a multiblock / partitioned collection, appended into one grid per rank) with the
+ * hybrid distributed scheme, collectively; nothing is redistributed. The view is handed only
+ * an outline of the local bounds, so vtkPVRenderView never moves the cells.
+ *
+ * In parallel (pvbatch/pvserver with more than one rank) every rank draws only the image
+ * tiles it owns (premultiplied, disjoint) and IceT composites them: the representation asks
+ * for ordered compositing (blend mode) with this rank's bounds as its region, which is exact
+ * for disjoint tiles whatever order IceT picks. The mapper reports the bounds of the whole
+ * mesh on every rank (reduced on each render request), so IceT and the renderer's culling
+ * see the same visible prop on every rank and all ranks enter the collective frame together,
+ * including ranks whose piece is empty.
+ *
+ * Coloring is the volume property shared with ParaView's Volume representation: the lookup
+ * table (color), the scalar opacity function and ScalarOpacityUnitDistance of the colored
+ * array. Without a colored array nothing is drawn (with a warning), as for Volume.
+ *
+ * Interactive (LOD) renders use InteractiveSamplesPerRay instead of SamplesPerRay.
+ */
+#ifndef vtkHybridVolumeRepresentation_h
+#define vtkHybridVolumeRepresentation_h
+
+#include "HybridVolumeRepresentationModule.h" // for export macro
+#include "vtkNew.h"                              // for vtkNew
+#include "vtkSmartPointer.h"                     // for vtkSmartPointer
+#include "vtkVolumeRepresentation.h"
+
+#include <string> // for std::string
+
+class vtkHybridUnstructuredVolumeMapper;
+class vtkUnstructuredGrid;
+
+class HYBRIDVOLUMEREPRESENTATION_EXPORT vtkHybridVolumeRepresentation
+  : public vtkVolumeRepresentation
+{
+public:
+  static vtkHybridVolumeRepresentation* New();
+  vtkTypeMacro(vtkHybridVolumeRepresentation, vtkVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+  ///@{
+  /** Forwarded to the mapper (see vtkHybridUnstructuredVolumeMapper). */
+  void SetMode(int mode);
+  int GetMode();
+  void SetSamplesPerRay(int samples);
+  int GetSamplesPerRay();
+  void SetNumberOfThreads(int threads);
+  int GetNumberOfThreads();
+  void SetEarlyRayTerminationOpacity(double opacity);
+  ///@}
+
+  ///@{
+  /** Samples per ray of interactive (LOD) renders. Default 128. */
+  vtkSetClampMacro(InteractiveSamplesPerRay, int, 1, 1000000);
+  vtkGetMacro(InteractiveSamplesPerRay, int);
+  ///@}
+
+  ///@{
+  /**
+   * Cell-size threshold of the hybrid mode: automatic (default) or the number of estimated
+   * samples above which a cell is large (0: pure image order).
+   */
+  void SetAutomaticThreshold(bool automatic);
+  vtkGetMacro(AutomaticThreshold, bool);
+  void SetCellSizeThreshold(double threshold);
+  vtkGetMacro(CellSizeThreshold, double);
+  ///@}
+
+  ///@{
+  /**
+   * Print the statistics table of every still render (phases, load imbalance, per rank) on
+   * rank 0 through vtkOutputWindow (the GUI's Output Messages, or the terminal). Default off.
+   */
+  void SetLogStatistics(bool log);
+  bool GetLogStatistics();
+  ///@}
+
+  /**
+   * Statistics of the last render as JSON (see the mapper); on rank 0 they include the
+   * parallel per-rank statistics and the load imbalance. Empty before the first render.
+   */
+  const char* GetLastFrameStatistics();
+
+  /** Human-readable statistics table of the last render (per rank in parallel). */
+  const char* GetLastFrameStatisticsTable();
+
+  /** The mapper, for VTK-level access (statistics, last image). */
+  vtkHybridUnstructuredVolumeMapper* GetMapper();
+
+protected:
+  vtkHybridVolumeRepresentation();
+  ~vtkHybridVolumeRepresentation() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  bool AddToView(vtkView* view) override;
+  bool RemoveFromView(vtkView* view) override;
+
+  /** Array selection, scalar mode, samples (still or interactive), threshold. */
+  void UpdateMapperParameters(bool interactive);
+
+  vtkNew<vtkHybridUnstructuredVolumeMapper> Mapper;
+  vtkSmartPointer<vtkUnstructuredGrid> LocalGrid;
+  int InteractiveSamplesPerRay = 128;
+  int StillSamplesPerRay = 512;
+  bool AutomaticThreshold = true;
+  double CellSizeThreshold = 1000;
+  bool WarnedNoArray = false;
+  std::string StatisticsTable;
+
+private:
+  vtkHybridVolumeRepresentation(const vtkHybridVolumeRepresentation&) = delete;
+  void operator=(const vtkHybridVolumeRepresentation&) = delete;
+};
+
+#endif

@@ -1,0 +1,1 @@
+# GUI tests of the "Hybrid Volume" representation (the ParaView desktop application).
