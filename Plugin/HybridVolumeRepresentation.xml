@@ -186,4 +186,18 @@
       </SubProxy>
     </Extension>
   </ProxyGroup>
+  <ProxyGroup name="misc">
+    <!-- Lives on the render server only, so its information properties are read from the
+         server's rank 0 also in client-server mode (a representation's are read from its
+         client-side object, which does not render there). -->
+    <Proxy name="HybridVolumeStatistics" class="vtkHybridVolumeStatistics"
+           processes="renderserver">
+      <Documentation>Statistics of the last Hybrid Volume frame rendered.</Documentation>
+      <StringVectorProperty name="LastFrameStatistics" command="GetLastFrameStatistics"
+                            information_only="1" number_of_elements="1" />
+      <StringVectorProperty name="LastFrameStatisticsTable"
+                            command="GetLastFrameStatisticsTable"
+                            information_only="1" number_of_elements="1" />
+    </Proxy>
+  </ProxyGroup>
 </ServerManagerConfiguration>

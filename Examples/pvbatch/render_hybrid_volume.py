@@ -164,6 +164,22 @@ def setup_display(args, src, view):
     return display
 
 
+_STATISTICS = []
+
+
+def last_frame_statistics(table=False):
+    """Statistics of the last Hybrid Volume frame, from the rendering processes' rank 0
+    (also through a client-server connection): a dict (JSON), or the text tables."""
+    if not _STATISTICS:
+        _STATISTICS.append(servermanager.misc.HybridVolumeStatistics())
+    proxy = _STATISTICS[0]
+    proxy.UpdatePropertyInformation()
+    if table:
+        return proxy.GetPropertyValue("LastFrameStatisticsTable")
+    text = proxy.GetPropertyValue("LastFrameStatistics")
+    return json.loads(text) if text else None
+
+
 def main(argv=None):
     args = parse_args(argv)
     load_plugin(args.plugin)
@@ -191,9 +207,7 @@ def main(argv=None):
     if args.representation == "Volume":
         stats["volume_mapper"] = args.volume_mapper
     if args.representation == "Hybrid Volume":
-        display.UpdatePropertyInformation()
-        text = display.GetPropertyValue("HybridLastFrameStatistics")
-        stats["hybrid"] = json.loads(text) if text else None
+        stats["hybrid"] = last_frame_statistics()
     if args.stats:
         with open(args.stats, "w") as f:
             json.dump(stats, f, indent=2)

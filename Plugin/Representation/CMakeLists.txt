@@ -1,4 +1,4 @@
 # ParaView glue: the "Hybrid Volume" representation (a thin vtkPVDataRepresentation around
 # vtkHybridUnstructuredVolumeMapper).
 vtk_module_add_module(HybridVolume::Representation
-  CLASSES vtkHybridVolumeRepresentation)
+  CLASSES vtkHybridVolumeRepresentation vtkHybridVolumeStatistics)

@@ -4,8 +4,12 @@
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataObject.h"
+#include "vtkCellData.h"
 #include "vtkDataSet.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkFloatArray.h"
 #include "vtkHybridUnstructuredVolumeMapper.h"
+#include "vtkHybridVolumeStatistics.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
@@ -13,6 +17,7 @@
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOutlineSource.h"
+#include "vtkPointData.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkRenderer.h"
@@ -133,6 +138,7 @@ int vtkHybridVolumeRepresentation::RequestData(
   }
   this->OutlineSource->Update();
   this->WarnedNoArray = false;
+  this->WarnedMissingArray = false;
   return this->Superclass::RequestData(request, inputVector, outputVector);
 }
 
@@ -150,6 +156,10 @@ int vtkHybridVolumeRepresentation::ProcessViewRequest(
     vtkPVRenderView::SetPiece(
       inInfo, this, this->OutlineSource->GetOutputDataObject(0), this->DataSize);
     outInfo->Set(vtkPVRenderView::NEED_ORDERED_COMPOSITING(), 1);
+    // The frame is collective: IceT must draw on every rank, also where this rank's piece
+    // is empty or outside the view (its empty-image optimization would skip those ranks
+    // and leave the others waiting in the mapper's collectives).
+    outInfo->Set(vtkPVRenderView::RENDER_EMPTY_IMAGES(), 1);
     vtkNew<vtkMatrix4x4> matrix;
     this->Actor->GetMatrix(matrix);
     vtkPVRenderView::SetGeometryBounds(inInfo, this, this->DataBounds, matrix);
@@ -171,6 +181,7 @@ int vtkHybridVolumeRepresentation::ProcessViewRequest(
     // Collective (every rendering rank gets this request): afterwards every rank reports the
     // whole mesh's bounds, so IceT and culling treat the prop alike on all ranks.
     this->Mapper->UpdateGlobalBounds();
+    vtkHybridVolumeStatistics::SetLastRendered(this);
   }
   return 1;
 }
@@ -205,9 +216,36 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   // The mapper only assembles the whole image when it is the only renderer; with several
   // ranks, IceT composites the disjoint tiles each rank draws.
   mapper->SetImageCollection(vtkHybridUnstructuredVolumeMapper::COLLECT_NONE);
-  if (mapper->GetInput() != this->LocalGrid.GetPointer())
+  // vtkPVLODVolume skips a mapper whose input lacks the scalars, which on a rank whose piece
+  // is empty (or lacks the array) would leave the other ranks waiting in the collective
+  // frame: such a rank renders an empty grid that carries an empty array of that name.
+  vtkUnstructuredGrid* toRender = this->LocalGrid;
+  if (hasArray)
   {
-    mapper->SetInputDataObject(this->LocalGrid);
+    const bool cells = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+    vtkDataSetAttributes* attributes = cells
+      ? static_cast<vtkDataSetAttributes*>(toRender->GetCellData())
+      : static_cast<vtkDataSetAttributes*>(toRender->GetPointData());
+    if (!attributes->GetArray(arrayName))
+    {
+      if (toRender->GetNumberOfCells() > 0 && !this->WarnedMissingArray)
+      {
+        vtkWarningMacro("This rank's piece has no " << (cells ? "cell" : "point") << " array '"
+                                                    << arrayName << "': it is not drawn.");
+        this->WarnedMissingArray = true;
+      }
+      vtkNew<vtkFloatArray> empty;
+      empty->SetName(arrayName);
+      this->EmptyGrid->Initialize();
+      (cells ? static_cast<vtkDataSetAttributes*>(this->EmptyGrid->GetCellData())
+             : static_cast<vtkDataSetAttributes*>(this->EmptyGrid->GetPointData()))
+        ->AddArray(empty);
+      toRender = this->EmptyGrid;
+    }
+  }
+  if (mapper->GetInput() != toRender)
+  {
+    mapper->SetInputDataObject(toRender);
   }
   // Without an array nothing is drawn on any rank (the same decision everywhere, since the
   // array selection is the same property on every rank).

@@ -28,12 +28,12 @@
 #include "HybridVolumeRepresentationModule.h" // for export macro
 #include "vtkNew.h"                              // for vtkNew
 #include "vtkSmartPointer.h"                     // for vtkSmartPointer
+#include "vtkUnstructuredGrid.h"                  // for vtkNew<vtkUnstructuredGrid>
 #include "vtkVolumeRepresentation.h"
 
 #include <string> // for std::string
 
 class vtkHybridUnstructuredVolumeMapper;
-class vtkUnstructuredGrid;
 
 class HYBRIDVOLUMEREPRESENTATION_EXPORT vtkHybridVolumeRepresentation
   : public vtkVolumeRepresentation
@@ -109,11 +109,13 @@ protected:
 
   vtkNew<vtkHybridUnstructuredVolumeMapper> Mapper;
   vtkSmartPointer<vtkUnstructuredGrid> LocalGrid;
+  vtkNew<vtkUnstructuredGrid> EmptyGrid;
   int InteractiveSamplesPerRay = 128;
   int StillSamplesPerRay = 512;
   bool AutomaticThreshold = true;
   double CellSizeThreshold = 1000;
   bool WarnedNoArray = false;
+  bool WarnedMissingArray = false;
   std::string StatisticsTable;
 
 private:
