@@ -69,8 +69,9 @@ Image and sampling:
   --background r,g,b (default 0,0,0)
 Parallel (under mpiexec -n N; every rank keeps its own piece):
   --mode hybrid|object-order (default hybrid)   --threshold N|auto|inf (default auto)
-  --split spatial|random (default spatial): how cells are dealt to ranks (a generated
-        dataset is generated piece by piece when spatial; files are split at load time)
+  --split spatial|random|none (default spatial): how cells are dealt to ranks (a generated
+        dataset is generated piece by piece when spatial; files are split at load time;
+        none leaves every cell on rank 0 and the other ranks empty)
 Output:
   --output FILE.png  --stats FILE.json  --frames N (render N frames, report the last; default 1)
   (rank 0 writes the files and prints the tables)
@@ -169,12 +170,27 @@ std::vector<double> ParseVector(const std::string& flag, const std::string& s, s
 
 // Cells of `grid` given to `piece` of `pieces`: recursive bisection of the cell centres along
 // the longest axis (spatial) or a hash of the cell id (random).
+enum class Split
+{
+  Spatial,
+  Random,
+  None
+};
+
 vtkSmartPointer<vtkUnstructuredGrid> SplitCells(
-  vtkUnstructuredGrid* grid, int piece, int pieces, bool spatial)
+  vtkUnstructuredGrid* grid, int piece, int pieces, Split how)
 {
   const vtkIdType n = grid->GetNumberOfCells();
   vtkNew<vtkIdList> keep;
-  if (spatial)
+  if (how == Split::None)
+  {
+    // Every cell stays on rank 0, as a reader of a single-piece file leaves them.
+    for (vtkIdType c = 0; piece == 0 && c < n; ++c)
+    {
+      keep->InsertNextId(c);
+    }
+  }
+  else if (how == Split::Spatial)
   {
     std::vector<std::array<double, 3>> centre(n);
     std::vector<vtkIdType> ids(n);
@@ -361,9 +377,9 @@ int main(int argc, char* argv[])
     }
   }
   const std::string split = has("--split") ? opt["--split"] : "spatial";
-  if (split != "spatial" && split != "random")
+  if (split != "spatial" && split != "random" && split != "none")
   {
-    Fail("--split: expected spatial or random, got '" + split + "'");
+    Fail("--split: expected spatial, random or none, got '" + split + "'");
   }
 
   // --- Load (each rank its own piece).
@@ -398,7 +414,7 @@ int main(int argc, char* argv[])
       grid = src->GetOutput();
       if (ranks > 1)
       {
-        grid = SplitCells(grid, rank, ranks, false);
+        grid = SplitCells(grid, rank, ranks, split == "none" ? Split::None : Split::Random);
       }
       distributeSeconds = Now() - t;
     }
@@ -454,7 +470,8 @@ int main(int argc, char* argv[])
     if (ranks > 1)
     {
       const double t = Now();
-      grid = SplitCells(grid, rank, ranks, split == "spatial");
+      grid = SplitCells(grid, rank, ranks,
+        split == "spatial" ? Split::Spatial : (split == "none" ? Split::None : Split::Random));
       distributeSeconds = Now() - t;
     }
     datasetName = file;

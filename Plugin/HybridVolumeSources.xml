@@ -8,10 +8,12 @@
         cosmology-like density is high), each split into 6 tetrahedra, with the point array
         "density". In parallel each rank generates only its own spatial block.
       </Documentation>
-      <IdTypeVectorProperty name="NumberOfCells" command="SetNumberOfCells"
+      <!-- An int property: ParaView 5.11's Properties panel shows no widget for IdType. -->
+      <IntVectorProperty name="NumberOfCells" command="SetNumberOfCells"
         number_of_elements="1" default_values="1000000">
+        <IntRangeDomain name="range" min="6" max="2000000000" />
         <Documentation>Approximate number of tetrahedra over all pieces.</Documentation>
-      </IdTypeVectorProperty>
+      </IntVectorProperty>
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="0">
         <Documentation>Seed of the random halo positions.</Documentation>
       </IntVectorProperty>

@@ -220,7 +220,15 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   // is empty (or lacks the array) would leave the other ranks waiting in the collective
   // frame: such a rank renders an empty grid that carries an empty array of that name.
   vtkUnstructuredGrid* toRender = this->LocalGrid;
-  if (hasArray)
+  if (!hasArray)
+  {
+    // No colored array: an input without scalars, which vtkPVLODVolume skips on every rank
+    // alike (the array selection is the same property everywhere), so nothing collective
+    // starts. (Removing the mapper from the actor instead crashes vtkLODProp3D.)
+    this->EmptyGrid->Initialize();
+    toRender = this->EmptyGrid;
+  }
+  else
   {
     const bool cells = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
     vtkDataSetAttributes* attributes = cells
@@ -247,9 +255,6 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   {
     mapper->SetInputDataObject(toRender);
   }
-  // Without an array nothing is drawn on any rank (the same decision everywhere, since the
-  // array selection is the same property on every rank).
-  this->Actor->SetMapper(hasArray ? mapper : nullptr);
   this->Actor->SetEnableLOD(0);
 }
 
