@@ -71,3 +71,42 @@ if (MPIEXEC_EXECUTABLE)
       RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
   endforeach ()
 endif ()
+
+# ---- The "Hybrid Volume" representation in pvbatch: serial (with baselines), then 2 and 4
+# ranks against serial. The parallel runs need the serial pictures (fixture).
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2 4)
+    add_test(NAME HybridVolume.PVBatch.${_n}
+      COMMAND "${CMAKE_COMMAND}" -DPVBATCH=${PVBATCH_EXECUTABLE} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+        -DEXAMPLE=${PROJECT_SOURCE_DIR}/Examples/pvbatch/render_hybrid_volume.py
+        -DPLUGIN=${_hvr_plugin} -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff>
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pvbatch -DBASELINES=${PROJECT_SOURCE_DIR}/Data/Baseline
+        -DN=${_n} -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckPVBatch.cmake")
+    set_tests_properties(HybridVolume.PVBatch.${_n} PROPERTIES LABELS "plugin;mpi" TIMEOUT 900
+      RUN_SERIAL ON)
+    if (_n EQUAL 1)
+      set_tests_properties(HybridVolume.PVBatch.${_n} PROPERTIES FIXTURES_SETUP pvbatch_serial)
+    else ()
+      set_tests_properties(HybridVolume.PVBatch.${_n} PROPERTIES FIXTURES_REQUIRED pvbatch_serial)
+    endif ()
+  endforeach ()
+endif ()
+
+# ---- The representation's properties (pvbatch), and client-server (mpiexec -n 2 pvserver).
+if (PVBATCH_EXECUTABLE)
+  add_test(NAME HybridVolume.Representation.Properties
+    COMMAND "${PVBATCH_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRepresentationProperties.py"
+      "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/properties")
+  set_tests_properties(HybridVolume.Representation.Properties PROPERTIES LABELS plugin
+    PASS_REGULAR_EXPRESSION "TestRepresentationProperties: ok" TIMEOUT 400)
+endif ()
+find_program(PVSERVER_EXECUTABLE pvserver)
+if (PVSERVER_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  add_test(NAME HybridVolume.ClientServer.2
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-client-server-test.sh" "${MPIEXEC_EXECUTABLE}"
+      "${PVSERVER_EXECUTABLE}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestClientServer.py"
+      "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" $<TARGET_FILE:HybridVolumeImageDiff>
+      "${PROJECT_SOURCE_DIR}/Data/Baseline/HybridPVBatch-mid-zoom.png" "${CMAKE_CURRENT_BINARY_DIR}/client-server")
+  set_tests_properties(HybridVolume.ClientServer.2 PROPERTIES LABELS "plugin;mpi" TIMEOUT 600
+    RUN_SERIAL ON PASS_REGULAR_EXPRESSION "client-server: ok")
+endif ()

@@ -55,6 +55,9 @@ def parse_args(argv=None):
     p.add_argument("--screenshot", help="PNG to write")
     p.add_argument("--stats", help="JSON to write: frame times and, for Hybrid Volume, the renderer's statistics")
     p.add_argument("--log-statistics", action="store_true", help="print the per-frame statistics tables")
+    p.add_argument("--fxaa", action="store_true",
+                   help="keep ParaView's FXAA anti-aliasing (off by default here: in parallel ParaView applies it "
+                        "to each rank's image before compositing, which smears the edges of the ranks' tiles)")
     return p.parse_args(argv)
 
 
@@ -193,12 +196,15 @@ def main(argv=None):
     if hasattr(view, "UseColorPaletteForBackground"):
         view.UseColorPaletteForBackground = 0
     view.Background = [0.32, 0.34, 0.43]
+    view.UseFXAA = 1 if args.fxaa else 0
     display = setup_display(args, src, view)
     apply_camera(view, bounds, args.camera)
     times = []
     for _ in range(max(1, args.frames)):
         t0 = time.perf_counter()
-        Render(view)
+        # The view proxy's own render: paraview.simple.Render() resets the camera on the
+        # first render of the session, which would undo the preset.
+        view.StillRender()
         times.append(time.perf_counter() - t0)
     if args.screenshot:
         SaveScreenshot(args.screenshot, view, ImageResolution=list(args.size), TransparentBackground=0)

@@ -1,0 +1,141 @@
+# pvbatch: the "Hybrid Volume" representation's properties reach the picture.
+#   - the type is offered for unstructured grids and multiblocks of them, not for polydata;
+#   - editing the opacity function, the colour map or ScalarOpacityUnitDistance (the Volume
+#     representation's property, shared, or the Hybrid group's copy) changes the picture and
+#     undoing the edit gives the first picture back exactly;
+#   - Solid Color (no array) draws nothing and does not crash;
+#   - interactive (LOD) renders use the interactive samples per ray, still renders the full;
+#   - Mode reaches the renderer; the statistics proxy answers.
+# Usage: pvbatch TestRepresentationProperties.py PLUGIN EXAMPLE_DIR OUTDIR
+import os
+import sys
+
+plugin, example_dir, out = sys.argv[1:4]
+os.makedirs(out, exist_ok=True)
+sys.path.insert(0, example_dir)
+import render_hybrid_volume as R  # noqa: E402
+from paraview.simple import *  # noqa: E402,F401,F403
+from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+W, H = 160, 140
+view, display, src = R.main(["--plugin", plugin, "--cells", "20000", "--size", str(W), str(H),
+                             "--samples", "200", "--camera", "mid-zoom"])
+shot_id = [0]
+
+
+def shot():
+    shot_id[0] += 1
+    path = os.path.join(out, "props-%02d.png" % shot_id[0])
+    view.StillRender()
+    SaveScreenshot(path, view, ImageResolution=[W, H], TransparentBackground=0)
+    r = vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    return vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(int)[:, :3]
+
+
+def maxdiff(a, b):
+    return int(abs(a - b).max())
+
+
+base = shot()
+background = (0.32 * 255, 0.34 * 255, 0.43 * 255)
+lit = (abs(base - [round(c) for c in background]).max(axis=1) > 8).mean()
+check(lit > 0.05, "the first picture shows the volume (%.1f%% of pixels lit)" % (100 * lit))
+
+# Representation types.
+check("Hybrid Volume" in display.Representation.Available, "offered for an unstructured grid")
+group = GroupDatasets(Input=[src])
+gd = Show(group, view)
+check("Hybrid Volume" in gd.Representation.Available, "offered for a multiblock of unstructured grids")
+Hide(group, view)
+sphere = Sphere()
+sd = Show(sphere, view)
+check("Hybrid Volume" not in sd.Representation.Available, "not offered for polydata")
+Hide(sphere, view)
+check(maxdiff(shot(), base) == 0, "hiding the other displays gives the first picture back")
+
+# Opacity function (the Color Map Editor edits this proxy).
+pwf = GetOpacityTransferFunction("density")
+saved = list(pwf.Points)
+pts = list(saved)
+pts[-3] = min(1.0, pts[-3] * 3)  # the top point's opacity
+pwf.Points = pts
+d = maxdiff(shot(), base)
+check(d > 20, "raising the opacity function changes the picture (max %d/255)" % d)
+pwf.Points = saved
+check(maxdiff(shot(), base) == 0, "restoring the opacity function restores the picture")
+
+# Colour map.
+lut = GetColorTransferFunction("density")
+saved_rgb = list(lut.RGBPoints)
+rgb = list(saved_rgb)
+for i in range(0, len(rgb), 4):
+    rgb[i + 1], rgb[i + 3] = rgb[i + 3], rgb[i + 1]  # swap red and blue
+lut.RGBPoints = rgb
+d = maxdiff(shot(), base)
+check(d > 20, "editing the colour map changes the picture (max %d/255)" % d)
+lut.RGBPoints = saved_rgb
+check(maxdiff(shot(), base) == 0, "restoring the colour map restores the picture")
+
+# ScalarOpacityUnitDistance: the display's (shared with Volume) and the Hybrid group's copy.
+unit = display.ScalarOpacityUnitDistance
+display.ScalarOpacityUnitDistance = unit / 4
+d = maxdiff(shot(), base)
+check(d > 20, "ScalarOpacityUnitDistance / 4 changes the picture (max %d/255)" % d)
+check(abs(display.HybridScalarOpacityUnitDistance - unit / 4) < 1e-12,
+      "the Hybrid group's unit distance follows the display's")
+display.ScalarOpacityUnitDistance = unit
+check(maxdiff(shot(), base) == 0, "restoring ScalarOpacityUnitDistance restores the picture")
+display.HybridScalarOpacityUnitDistance = unit / 4
+d = maxdiff(shot(), base)
+check(d > 20, "the Hybrid group's unit distance changes the picture (max %d/255)" % d)
+display.HybridScalarOpacityUnitDistance = unit
+check(maxdiff(shot(), base) == 0, "and restoring it restores the picture")
+
+# Samples per ray and mode reach the renderer.
+display.HybridSamplesPerRay = 50
+shot()
+st = R.last_frame_statistics()
+check(st is not None and st["samples_per_ray"] == 50, "HybridSamplesPerRay reaches the renderer")
+display.HybridSamplesPerRay = 200
+display.HybridMode = "Object order"
+shot()
+st = R.last_frame_statistics()
+check(st["mode"] == "object-order", "HybridMode reaches the renderer (%s)" % st["mode"])
+display.HybridMode = "Hybrid"
+check(maxdiff(shot(), base) == 0, "back to the first settings, the first picture")
+table = R.last_frame_statistics(table=True)
+check("samples" in table and "phase" in table, "the statistics table is available")
+
+# Interactive (LOD) renders: fewer samples; still renders: all of them.
+view.LODThreshold = 0.0
+display.HybridInteractiveSamplesPerRay = 40
+view.SMProxy.InteractiveRender()
+st = R.last_frame_statistics()
+check(st["samples_per_ray"] == 40, "an interactive render uses 40 samples (got %s)" % st["samples_per_ray"])
+view.StillRender()
+st = R.last_frame_statistics()
+check(st["samples_per_ray"] == 200, "a still render uses 200 samples (got %s)" % st["samples_per_ray"])
+
+# Solid Color: nothing drawn, no crash; coloring again brings the picture back.
+ColorBy(display, None)
+empty = shot()
+check(maxdiff(empty, [round(c) for c in background]) <= 1, "Solid Color draws nothing")
+ColorBy(display, ("POINTS", "density"))
+check(maxdiff(shot(), base) == 0, "coloring by density again gives the first picture")
+
+if failures:
+    print("TestRepresentationProperties: %d failure(s)" % len(failures))
+    sys.exit(1)
+print("TestRepresentationProperties: ok")
