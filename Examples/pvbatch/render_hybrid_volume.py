@@ -63,6 +63,8 @@ def parse_args(argv=None):
 
 def load_plugin(path=None):
     """Loads the plugin on the client and the servers/satellites."""
+    if path and not os.path.isfile(path):
+        sys.exit("render_hybrid_volume.py: no plugin at %s" % path)
     candidates = [path, os.environ.get("HYBRID_VOLUME_PLUGIN"),
                   os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "lib",
                                "paraview-plugins", "HybridVolume", "HybridVolume.so")]
@@ -72,9 +74,11 @@ def load_plugin(path=None):
             if servermanager.ActiveConnection and servermanager.ActiveConnection.IsRemote():
                 LoadPlugin(os.path.abspath(c), remote=True, ns=globals())
             return
-    if path:
-        sys.exit("render_hybrid_volume.py: no plugin at %s" % path)
-    LoadDistributedPlugin("HybridVolume", remote=False, ns=globals())
+    # Plugins loaded at start-up (PV_PLUGIN_PATH) are not yet in this module's namespace.
+    import paraview.simple
+    paraview.simple._add_functions(globals())
+    if "EnzolikeMesh" not in globals():
+        LoadDistributedPlugin("HybridVolume", remote=False, ns=globals())
 
 
 def make_pipeline(args):
