@@ -1,5 +1,6 @@
 # pvbatch: the "Hybrid Volume" representation's properties reach the picture.
-#   - the type is offered for unstructured grids and multiblocks of them, not for polydata;
+#   - the type is offered for unstructured grids, multiblocks and partitioned collections of
+#     them (which render the grid's picture), not for polydata;
 #   - editing the opacity function, the colour map or ScalarOpacityUnitDistance (the Volume
 #     representation's property, shared, or the Hybrid group's copy) changes the picture and
 #     undoing the edit gives the first picture back exactly;
@@ -134,6 +135,18 @@ empty = shot()
 check(maxdiff(empty, [round(c) for c in background]) <= 1, "Solid Color draws nothing")
 ColorBy(display, ("POINTS", "density"))
 check(maxdiff(shot(), base) == 0, "coloring by density again gives the first picture")
+
+# A partitioned dataset collection of the same mesh renders the same picture.
+pdc = ConvertToPartitionedDataSetCollection(Input=src)
+pd = Show(pdc, view)
+check("Hybrid Volume" in pd.Representation.Available, "offered for a partitioned dataset collection")
+pd.SetRepresentationType("Hybrid Volume")
+ColorBy(pd, ("POINTS", "density"))
+pd.ScalarOpacityUnitDistance = display.ScalarOpacityUnitDistance
+pd.HybridSamplesPerRay = display.HybridSamplesPerRay
+Hide(src, view)
+d = maxdiff(shot(), base)
+check(d == 0, "the partitioned collection gives the grid's picture (max %d/255)" % d)
 
 if failures:
     print("TestRepresentationProperties: %d failure(s)" % len(failures))
