@@ -1,9 +1,14 @@
-"""Helpers shared by scripts/benchmark.py and scripts/benchmark_parallel.py."""
+"""Helpers shared by scripts/benchmark.py, scripts/benchmark_parallel.py and
+scripts/compare_paraview_volume.py."""
 import argparse
 import os
+import platform
 import re
 import shlex
+import signal
+import subprocess
 import sys
+import time
 
 
 def parse_size(text):
@@ -71,3 +76,174 @@ def md_table(head, rows):
     out += ["| " + " | ".join(esc(c) for c in r) + " |" for r in rows]
     return "\n".join(out)
 
+
+# --------------------------------------------------------------------------------------------
+# Child processes
+
+MPI_ENV_PREFIXES = ("OMPI_", "PMIX_", "OPAL_", "ORTE_", "PRTE_", "PMI_", "HYDRA_", "MPIR_")
+MPI_ENV_NAMES = ("MPI_LOCALNRANKS", "MPI_LOCALRANKID")
+
+
+def child_environment():
+    """This process's environment without the MPI variables of pvpython's own MPI singleton.
+
+    pvpython initializes MPI as a singleton and exports OMPI_*/PMIX_* variables. Inherited, they
+    make a child mpiexec fail (exit 1, no output), make a plain hybrid-render believe it was
+    launched by mpiexec (it tests PMIX_RANK) and join pvpython's singleton, and make a plain
+    pvbatch join pvpython's singleton.
+    """
+    return {k: v for k, v in os.environ.items()
+            if not k.startswith(MPI_ENV_PREFIXES) and k not in MPI_ENV_NAMES}
+
+
+def mpi_run_environment():
+    """child_environment(), and as root OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM)=1: the environment of the
+    runs, for Open MPI's mpiexec refuses to run as root without them."""
+    env = child_environment()
+    if hasattr(os, "geteuid") and os.geteuid() == 0:
+        env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
+        env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+    return env
+
+
+def group_alive(pgid):
+    """Whether the process group pgid still has a process this script may signal."""
+    try:
+        os.killpg(pgid, 0)
+        return True
+    except (ProcessLookupError, PermissionError):
+        return False
+
+
+def kill_group(proc):
+    """Ends the process group of a run this script started (mpiexec, pvbatch or hybrid-render
+    and its ranks): SIGTERM, then SIGKILL when the group outlives it by 5 s."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except (ProcessLookupError, PermissionError):
+            return
+        try:
+            proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            continue
+        deadline = time.monotonic() + 5
+        while group_alive(proc.pid) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        if not group_alive(proc.pid):
+            return
+
+
+def run_in_group(cmd, env, timeout, timeout_error="killed after the --timeout of %g s"):
+    """Runs cmd in a process group of its own, capturing its output (text, undecodable bytes
+    replaced), and ends the whole group (mpiexec's ranks too) after timeout seconds (0 = none).
+
+    Returns (stdout, stderr, returncode, error): returncode None and error timeout_error % timeout
+    after a timeout, error "could not start ..." when cmd does not start, else error None.
+    """
+    out, err, rc, error = "", "", None, None
+    try:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                universal_newlines=True, errors="replace", env=env,
+                                start_new_session=True)
+        try:
+            out, err = proc.communicate(timeout=timeout if timeout > 0 else None)
+            rc = proc.returncode
+        except subprocess.TimeoutExpired:
+            kill_group(proc)
+            out, err = proc.communicate()
+            error = timeout_error % timeout
+    except OSError as e:
+        error = "could not start %s: %s" % (cmd[0], e)
+    return out, err, rc, error
+
+
+ANSI_ESCAPE = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
+
+
+def clean_lines(text):
+    """The non-blank lines of a run's output, without ANSI escapes and trailing blanks."""
+    return [l for l in (ANSI_ESCAPE.sub("", x).rstrip() for x in (text or "").splitlines()) if l.strip()]
+
+
+def tail_lines(text, n):
+    """The last n of clean_lines(text)."""
+    return clean_lines(text)[-n:]
+
+
+# --------------------------------------------------------------------------------------------
+# Machine
+
+
+def run_text(cmd, stderr=subprocess.STDOUT, env=None):
+    """A command's output, stripped; "" when it cannot run or takes over 30 s.
+
+    stderr=subprocess.STDOUT puts the command's error output into the text, subprocess.DEVNULL
+    drops it; env None is this process's environment.
+    """
+    try:
+        return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=stderr,
+                              universal_newlines=True, timeout=30, env=env).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def loadavg():
+    """The 1, 5 and 15 minute load averages of /proc/loadavg, or "unknown"."""
+    try:
+        with open("/proc/loadavg") as f:
+            return " ".join(f.read().split()[:3])
+    except OSError:
+        return "unknown"
+
+
+def cpu_models():
+    """The "model name" of every logical CPU in /proc/cpuinfo ([] where unreadable)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            return [l.split(":", 1)[1].strip() for l in f if l.lower().startswith("model name")]
+    except OSError:
+        return []
+
+
+def memory_total():
+    """MemTotal of /proc/meminfo as "N.N GiB (N kB)", or "unknown"."""
+    try:
+        with open("/proc/meminfo") as f:
+            for l in f:
+                if l.startswith("MemTotal:"):
+                    kib = int(l.split()[1])
+                    return "%.1f GiB (%d kB)" % (kib / 1048576.0, kib)
+    except (OSError, ValueError):
+        pass
+    return "unknown"
+
+
+def base_machine_info(run=run_text):
+    """The machine facts every script reports: nproc, cpu, memory, os and paraview (the Debian
+    package's version), "unknown" where not found; run runs the commands (see run_text). The
+    scripts add their own facts (VTK, MPI, OpenGL, git revision) to it."""
+    models = cpu_models()
+    return {"nproc": run(["nproc"]) or str(os.cpu_count()),
+            "cpu": models[0] if models else "unknown",
+            "memory": memory_total(),
+            "os": platform.platform(),
+            "paraview": run(["dpkg-query", "-W", "-f", "${Version}", "paraview"]) or "unknown"}
+
+
+def git_revision(repo_root, dirty_note=" (with uncommitted changes)", run=run_text):
+    """HEAD's short hash of repo_root, plus dirty_note when tracked files have uncommitted
+    changes; None outside a git checkout."""
+    rev = run(["git", "-C", repo_root, "rev-parse", "--short", "HEAD"])
+    if not rev:
+        return None
+    dirty = run(["git", "-C", repo_root, "status", "--porcelain", "--untracked-files=no"])
+    return rev + (dirty_note if dirty else "")
+
+
+def nproc_int(machine):
+    """machine["nproc"] as an integer (os.cpu_count() when missing or not a number)."""
+    try:
+        return int(machine["nproc"])
+    except (KeyError, ValueError):
+        return os.cpu_count() or 1

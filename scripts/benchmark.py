@@ -24,7 +24,6 @@ import datetime
 import json
 import math
 import os
-import platform
 import re
 import shlex
 import subprocess
@@ -33,13 +32,17 @@ import time
 
 import numpy
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchcommon import (display_path, fmt, invocation_command, md_table,  # noqa: E402
-                         parse_size, positive_int, text_table)
+from benchcommon import (base_machine_info, cpu_models, display_path, fmt,  # noqa: E402
+                         git_revision, invocation_command, md_table, parse_size, positive_int,
+                         run_text, tail_lines, text_table)
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.dirname(SCRIPT_DIR)
 TIME_BIN = "/usr/bin/time"
 KNOWN_MAPPERS = ("hybrid", "bunyk", "projected-tetra")
+# The keys of machine_info() in the order summary.json has always had them.
+MACHINE_KEYS = ("nproc", "cpu", "logical_cpus_in_cpuinfo", "memory", "os", "vtk", "paraview",
+                "opengl", "git")
 
 
 # --------------------------------------------------------------------------------------------
@@ -106,49 +109,26 @@ def parse_args(argv):
 # Helpers
 
 
-def run_text(cmd):
-    try:
-        return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                              universal_newlines=True, timeout=30).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return ""
+def run_text_quiet(cmd):
+    """run_text without the command's error output in the text."""
+    return run_text(cmd, stderr=subprocess.DEVNULL)
 
 
 def machine_info():
-    info = {}
-    info["nproc"] = run_text(["nproc"]) or str(os.cpu_count())
-    info["cpu"] = "unknown"
-    try:
-        with open("/proc/cpuinfo") as f:
-            models = [l.split(":", 1)[1].strip() for l in f if l.lower().startswith("model name")]
-        if models:
-            info["cpu"] = models[0]
-            info["logical_cpus_in_cpuinfo"] = len(models)
-    except OSError:
-        pass
-    info["memory"] = "unknown"
-    try:
-        with open("/proc/meminfo") as f:
-            for l in f:
-                if l.startswith("MemTotal:"):
-                    kib = int(l.split()[1])
-                    info["memory"] = "%.1f GiB (%d kB)" % (kib / 1048576.0, kib)
-                    break
-    except (OSError, ValueError):
-        pass
-    info["os"] = platform.platform()
+    info = base_machine_info(run_text_quiet)
+    models = cpu_models()
+    if models:
+        info["logical_cpus_in_cpuinfo"] = len(models)
     try:
         from vtkmodules.vtkCommonCore import vtkVersion
         info["vtk"] = vtkVersion.GetVTKVersion()
     except ImportError:
         info["vtk"] = "unknown"
-    info["paraview"] = run_text(["dpkg-query", "-W", "-f", "${Version}", "paraview"]) or "unknown"
     info["opengl"] = opengl_renderer()
-    rev = run_text(["git", "-C", REPO_ROOT, "rev-parse", "--short", "HEAD"])
+    rev = git_revision(REPO_ROOT, run=run_text_quiet)
     if rev:
-        dirty = run_text(["git", "-C", REPO_ROOT, "status", "--porcelain", "--untracked-files=no"])
-        info["git"] = rev + (" (with uncommitted changes)" if dirty else "")
-    return info
+        info["git"] = rev
+    return {k: info[k] for k in MACHINE_KEYS if k in info}
 
 
 def opengl_renderer():
@@ -224,15 +204,6 @@ def parse_time_report(report):
     return out
 
 
-ANSI_ESCAPE = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
-
-
-def tail_lines(text, n=15):
-    lines = [ANSI_ESCAPE.sub("", l).rstrip() for l in text.splitlines()]
-    lines = [l for l in lines if l.strip()]
-    return lines[-n:]
-
-
 # --------------------------------------------------------------------------------------------
 # Running the mappers
 
@@ -305,7 +276,7 @@ def run_mapper(args, binary, mapper, outdir):
         if mapper == "hybrid":
             r["internal_seconds"] = s.get("total_seconds")
     else:
-        r["stderr_tail"] = tail_lines(prog_err) or tail_lines(out)
+        r["stderr_tail"] = tail_lines(prog_err, 15) or tail_lines(out, 15)
         print("   FAILED (%s); last stderr lines:" % r["error"], flush=True)
         for l in r["stderr_tail"]:
             print("     " + l)

@@ -36,16 +36,13 @@ import argparse
 import datetime
 import json
 import os
-import platform
-import re
 import shlex
-import signal
-import subprocess
 import sys
 import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchcommon import (display_path, fmt, invocation_command, md_table,  # noqa: E402
-                         parse_size, positive_int, text_table)
+from benchcommon import (base_machine_info, display_path, fmt, git_revision,  # noqa: E402
+                         invocation_command, loadavg, md_table, mpi_run_environment, nproc_int,
+                         parse_size, positive_int, run_in_group, run_text, tail_lines, text_table)
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.dirname(SCRIPT_DIR)
@@ -135,64 +132,13 @@ def parse_args(argv):
 # Helpers
 
 
-def run_text(cmd):
-    try:
-        return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              universal_newlines=True, timeout=30).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return ""
-
-
-def loadavg():
-    try:
-        with open("/proc/loadavg") as f:
-            return " ".join(f.read().split()[:3])
-    except OSError:
-        return "unknown"
-
-
 def machine_info(mpiexec):
-    info = {"nproc": run_text(["nproc"]) or str(os.cpu_count()), "cpu": "unknown",
-            "memory": "unknown"}
-    try:
-        with open("/proc/cpuinfo") as f:
-            models = [l.split(":", 1)[1].strip() for l in f if l.lower().startswith("model name")]
-        if models:
-            info["cpu"] = models[0]
-    except OSError:
-        pass
-    try:
-        with open("/proc/meminfo") as f:
-            for l in f:
-                if l.startswith("MemTotal:"):
-                    kib = int(l.split()[1])
-                    info["memory"] = "%.1f GiB (%d kB)" % (kib / 1048576.0, kib)
-                    break
-    except (OSError, ValueError):
-        pass
-    info["os"] = platform.platform()
-    info["paraview"] = run_text(["dpkg-query", "-W", "-f", "${Version}", "paraview"]) or "unknown"
+    info = base_machine_info()
     info["mpi"] = (run_text([mpiexec, "--version"]).splitlines() or ["unknown"])[0]
-    rev = run_text(["git", "-C", REPO_ROOT, "rev-parse", "--short", "HEAD"])
+    rev = git_revision(REPO_ROOT)
     if rev:
-        dirty = run_text(["git", "-C", REPO_ROOT, "status", "--porcelain", "--untracked-files=no"])
-        info["git"] = rev + (" (with uncommitted changes)" if dirty else "")
+        info["git"] = rev
     return info
-
-
-def nproc_int(machine):
-    try:
-        return int(machine["nproc"])
-    except (KeyError, ValueError):
-        return os.cpu_count() or 1
-
-
-ANSI_ESCAPE = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
-
-
-def tail_lines(text, n=12):
-    lines = [ANSI_ESCAPE.sub("", l).rstrip() for l in text.splitlines()]
-    return [l for l in lines if l.strip()][-n:]
 
 
 def fmt_int(v):
@@ -246,47 +192,6 @@ def stats_match(s, args, cam, mode, n):
         return False
 
 
-MPI_ENV_PREFIXES = ("OMPI_", "PMIX_", "OPAL_", "ORTE_", "PRTE_", "PMI_", "HYDRA_", "MPIR_")
-MPI_ENV_NAMES = ("MPI_LOCALNRANKS", "MPI_LOCALRANKID")
-
-
-def child_environment():
-    """This process's environment without the MPI variables of pvpython's own MPI.
-
-    pvpython initializes MPI as a singleton and exports OMPI_*/PMIX_* variables. Inherited, they
-    make a child mpiexec fail (exit 1, no output), and make a plain hybrid-render believe it was
-    launched by mpiexec (it tests PMIX_RANK) and join pvpython's singleton.
-    """
-    return {k: v for k, v in os.environ.items()
-            if not k.startswith(MPI_ENV_PREFIXES) and k not in MPI_ENV_NAMES}
-
-
-def group_alive(pgid):
-    try:
-        os.killpg(pgid, 0)
-        return True
-    except (ProcessLookupError, PermissionError):
-        return False
-
-
-def kill_group(proc):
-    """Ends the process group of a run this script started (mpiexec and its ranks)."""
-    for sig in (signal.SIGTERM, signal.SIGKILL):
-        try:
-            os.killpg(proc.pid, sig)
-        except (ProcessLookupError, PermissionError):
-            return
-        try:
-            proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            continue
-        deadline = time.monotonic() + 5
-        while group_alive(proc.pid) and time.monotonic() < deadline:
-            time.sleep(0.1)
-        if not group_alive(proc.pid):
-            return
-
-
 def execute(args, binary, outdir, cam, mode, n, env):
     name = run_name(cam, mode, n)
     stats = os.path.join(outdir, name + ".json")
@@ -327,20 +232,7 @@ def execute(args, binary, outdir, cam, mode, n, env):
         os.remove(stats)
     print("== %s: %s" % (name, r["command"]), flush=True)
     t0 = time.monotonic()
-    out, err, rc = "", "", None
-    try:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                universal_newlines=True, errors="replace", env=env,
-                                start_new_session=True)
-        try:
-            out, err = proc.communicate(timeout=args.timeout if args.timeout > 0 else None)
-            rc = proc.returncode
-        except subprocess.TimeoutExpired:
-            kill_group(proc)
-            out, err = proc.communicate()
-            r["error"] = "killed after the --timeout of %g s" % args.timeout
-    except OSError as e:
-        r["error"] = "could not start %s: %s" % (cmd[0], e)
+    out, err, rc, r["error"] = run_in_group(cmd, env, args.timeout)
     r["wall_seconds"] = time.monotonic() - t0
     r["returncode"] = rc
     with open(os.path.join(outdir, name + ".stdout.txt"), "w") as f:
@@ -369,7 +261,7 @@ def execute(args, binary, outdir, cam, mode, n, env):
               "max busy %s s" % (r["wall_seconds"], fmt(s.get("total_seconds")),
                                  fmt(s.get("load_imbalance"), 3), fmt(max_busy(s))), flush=True)
     else:
-        r["stderr_tail"] = tail_lines(err or "") or tail_lines(out or "") or ["(no output)"]
+        r["stderr_tail"] = tail_lines(err, 12) or tail_lines(out, 12) or ["(no output)"]
         print("   FAILED after %.2f s (%s); last output lines:" % (r["wall_seconds"], r["error"]),
               flush=True)
         for l in r["stderr_tail"]:
@@ -789,10 +681,7 @@ def main(argv):
     outdir = display_path(args.outdir)
     os.makedirs(outdir, exist_ok=True)
 
-    env = child_environment()
-    if hasattr(os, "geteuid") and os.geteuid() == 0:
-        env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
-        env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+    env = mpi_run_environment()
 
     machine = machine_info(args.mpiexec)
     nproc = nproc_int(machine)
