@@ -211,9 +211,6 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
       ? std::min(this->InteractiveSamplesPerRay, this->StillSamplesPerRay)
       : this->StillSamplesPerRay);
   mapper->SetThreshold(this->AutomaticThreshold ? -1.0 : this->CellSizeThreshold);
-  // The mapper only assembles the whole image when it is the only renderer; with several
-  // ranks, IceT composites the disjoint tiles each rank draws.
-  mapper->SetImageCollection(vtkHybridUnstructuredVolumeMapper::COLLECT_NONE);
   // vtkPVLODVolume skips a mapper whose input lacks the scalars, which on a rank whose piece
   // is empty (or lacks the array) would leave the other ranks waiting in the collective
   // frame: such a rank renders an empty grid that carries an empty array of that name.
@@ -223,7 +220,7 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
     // No colored array: an input without scalars, which vtkPVLODVolume skips on every rank
     // alike (the array selection is the same property everywhere), so nothing collective
     // starts. (Removing the mapper from the actor instead crashes vtkLODProp3D.)
-    this->EmptyGrid->Initialize();
+    this->SetEmptyGridArray(nullptr, false);
     toRender = this->EmptyGrid;
   }
   else
@@ -240,12 +237,7 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
                                                     << arrayName << "': it is not drawn.");
         this->WarnedMissingArray = true;
       }
-      vtkNew<vtkFloatArray> empty;
-      empty->SetName(arrayName);
-      this->EmptyGrid->Initialize();
-      (cells ? static_cast<vtkDataSetAttributes*>(this->EmptyGrid->GetCellData())
-             : static_cast<vtkDataSetAttributes*>(this->EmptyGrid->GetPointData()))
-        ->AddArray(empty);
+      this->SetEmptyGridArray(arrayName, cells);
       toRender = this->EmptyGrid;
     }
   }
@@ -254,6 +246,27 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
     mapper->SetInputDataObject(toRender);
   }
   this->Actor->SetEnableLOD(0);
+}
+
+void vtkHybridVolumeRepresentation::SetEmptyGridArray(const char* name, bool cells)
+{
+  // Rebuilt only when the wanted array changes: a modified input makes the mapper prepare it
+  // again.
+  const std::string key = name ? std::string(cells ? "c:" : "p:") + name : std::string();
+  if (key == this->EmptyGridArray && this->EmptyGrid->GetNumberOfCells() == 0)
+  {
+    return;
+  }
+  this->EmptyGridArray = key;
+  this->EmptyGrid->Initialize();
+  if (name)
+  {
+    vtkNew<vtkFloatArray> empty;
+    empty->SetName(name);
+    (cells ? static_cast<vtkDataSetAttributes*>(this->EmptyGrid->GetCellData())
+           : static_cast<vtkDataSetAttributes*>(this->EmptyGrid->GetPointData()))
+      ->AddArray(empty);
+  }
 }
 
 bool vtkHybridVolumeRepresentation::AddToView(vtkView* view)

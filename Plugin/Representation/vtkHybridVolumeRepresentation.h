@@ -106,10 +106,13 @@ protected:
 
   /** Array selection, scalar mode, samples (still or interactive), threshold. */
   void UpdateMapperParameters(bool interactive);
+  /** EmptyGrid (no cells) carrying an empty array `name` (none when null). */
+  void SetEmptyGridArray(const char* name, bool cells);
 
   vtkNew<vtkHybridUnstructuredVolumeMapper> Mapper;
   vtkSmartPointer<vtkUnstructuredGrid> LocalGrid;
   vtkNew<vtkUnstructuredGrid> EmptyGrid;
+  std::string EmptyGridArray = "-";
   int InteractiveSamplesPerRay = 128;
   int StillSamplesPerRay = 512;
   bool AutomaticThreshold = true;
