@@ -1,6 +1,7 @@
 """Helpers shared by scripts/benchmark.py, scripts/benchmark_parallel.py and
 scripts/compare_paraview_volume.py."""
 import argparse
+import json
 import os
 import platform
 import re
@@ -247,3 +248,26 @@ def nproc_int(machine):
         return int(machine["nproc"])
     except (KeyError, ValueError):
         return os.cpu_count() or 1
+
+
+def add_hybrid_render_options(parser, binary, samples_help="samples per ray"):
+    """The hybrid-render executable and the generated mesh and image options that the
+    benchmarks share (--binary, --cells, --size, --samples)."""
+    parser.add_argument("--binary", default=binary, help="hybrid-render executable")
+    parser.add_argument("--cells", type=positive_int, default=1000000,
+                        help="approximate number of tetrahedra of the generated Enzo-like mesh")
+    parser.add_argument("--size", type=parse_size, default="1024x1024", help="image size WxH")
+    parser.add_argument("--samples", type=positive_int, default=1000, help=samples_help)
+
+
+def load_run_outputs(r, stats, image=None, missing_image=None):
+    """After a run that exited 0 (r["error"] is None): reads its statistics JSON into
+    r["stats"] and, when given, checks that its image exists; else sets r["error"]."""
+    if r["error"] is None:
+        try:
+            with open(stats) as f:
+                r["stats"] = json.load(f)
+        except (OSError, ValueError) as e:
+            r["error"] = "exit status 0 but no readable stats JSON (%s)" % e
+    if r["error"] is None and image and not os.path.isfile(image):
+        r["error"] = missing_image

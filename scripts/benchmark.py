@@ -32,9 +32,9 @@ import time
 
 import numpy
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchcommon import (base_machine_info, cpu_models, display_path, fmt,  # noqa: E402
-                         git_revision, invocation_command, md_table, parse_size, positive_int,
-                         run_text, tail_lines, text_table)
+from benchcommon import (add_hybrid_render_options, base_machine_info, cpu_models,  # noqa: E402
+                         display_path, fmt, git_revision, invocation_command, load_run_outputs,
+                         md_table, positive_int, run_text, tail_lines, text_table)
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.dirname(SCRIPT_DIR)
@@ -65,13 +65,8 @@ def parse_args(argv):
         description="Compare hybrid-render's mapper with VTK's Bunyk ray caster and projected "
         "tetrahedra on the same mesh, camera, transfer function and image.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    p.add_argument("--binary", default=os.path.join(REPO_ROOT, "build", "bin", "hybrid-render"),
-                   help="hybrid-render executable")
-    p.add_argument("--cells", type=positive_int, default=1000000,
-                   help="approximate number of tetrahedra of the generated Enzo-like mesh")
-    p.add_argument("--size", type=parse_size, default="1024x1024", help="image size WxH")
-    p.add_argument("--samples", type=positive_int, default=1000,
-                   help="samples per ray (hybrid mapper only)")
+    add_hybrid_render_options(p, os.path.join(REPO_ROOT, "build", "bin", "hybrid-render"),
+                              "samples per ray (hybrid mapper only)")
     p.add_argument("--tf", default="medium",
                    help="transfer function preset (most-dense, dense, medium, light, most-light)")
     p.add_argument("--camera", default="zoom-out", help="camera preset (zoom-out, mid-zoom, zoom-in)")
@@ -259,14 +254,7 @@ def run_mapper(args, binary, mapper, outdir):
             r["error"] = "terminated by signal %d" % r["signal"]
         else:
             r["error"] = "exit status %s" % r.get("exit_status", rc)
-    if r["error"] is None:
-        try:
-            with open(stats) as f:
-                r["stats"] = json.load(f)
-        except (OSError, ValueError) as e:
-            r["error"] = "exit status 0 but no readable stats JSON (%s)" % e
-    if r["error"] is None and not os.path.isfile(png):
-        r["error"] = "exit status 0 but no image %s" % png
+    load_run_outputs(r, stats, png, "exit status 0 but no image %s" % png)
     if r["error"] is None:
         r["ok"] = True
         s = r["stats"]

@@ -40,9 +40,10 @@ import shlex
 import sys
 import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchcommon import (base_machine_info, display_path, fmt, git_revision,  # noqa: E402
-                         invocation_command, loadavg, md_table, mpi_run_environment, nproc_int,
-                         parse_size, positive_int, run_in_group, run_text, tail_lines, text_table)
+from benchcommon import (add_hybrid_render_options, base_machine_info, display_path,  # noqa: E402
+                         fmt, git_revision, invocation_command, load_run_outputs, loadavg, md_table,
+                         mpi_run_environment, nproc_int, run_in_group, run_text, tail_lines,
+                         text_table)
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.dirname(SCRIPT_DIR)
@@ -83,12 +84,7 @@ def parse_args(argv):
         description="Distributed benchmark of hybrid-render (object order vs hybrid over 1..N "
         "MPI ranks, one thread each): the paper's Tables 3, 4, 5 and 7 and the aims check.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    p.add_argument("--binary", default=os.path.join(REPO_ROOT, "build", "bin", "hybrid-render"),
-                   help="hybrid-render executable")
-    p.add_argument("--cells", type=positive_int, default=1000000,
-                   help="approximate number of tetrahedra of the generated Enzo-like mesh")
-    p.add_argument("--size", type=parse_size, default="1024x1024", help="image size WxH")
-    p.add_argument("--samples", type=positive_int, default=1000, help="samples per ray")
+    add_hybrid_render_options(p, os.path.join(REPO_ROOT, "build", "bin", "hybrid-render"))
     p.add_argument("--tf", default="medium",
                    help="transfer function preset (most-dense, dense, medium, light, most-light)")
     p.add_argument("--ranks", default="1,2,3,4",
@@ -241,12 +237,7 @@ def execute(args, binary, outdir, cam, mode, n, env):
         f.write(err or "")
     if r["error"] is None and rc != 0:
         r["error"] = ("terminated by signal %d" % -rc) if rc < 0 else ("exit status %d" % rc)
-    if r["error"] is None:
-        try:
-            with open(stats) as f:
-                r["stats"] = json.load(f)
-        except (OSError, ValueError) as e:
-            r["error"] = "exit status 0 but no readable stats JSON (%s)" % e
+    load_run_outputs(r, stats)
     if r["error"] is None and not isinstance(r["stats"].get("per_rank"), list):
         r["error"] = "stats JSON without per_rank"
     if r["error"] is None and int(r["stats"].get("ranks", -1)) != n:

@@ -48,9 +48,9 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from benchcommon import (base_machine_info, child_environment, clean_lines,  # noqa: E402
-                         display_path, fmt, git_revision, invocation_command, loadavg, md_table,
-                         mpi_run_environment, nproc_int, parse_size, positive_int, run_in_group,
-                         text_table)
+                         display_path, fmt, git_revision, invocation_command, load_run_outputs,
+                         loadavg, md_table, mpi_run_environment, nproc_int, parse_size,
+                         positive_int, run_in_group, text_table)
 from benchcommon import run_text as common_run_text  # noqa: E402
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
@@ -395,14 +395,7 @@ def execute(args, cfg, outdir, env, wrapper, nproc, display_prefix):
     r["error_lines"] = error_lines((err or "") + "\n" + (out or ""))
     if r["error"] is None and rc != 0:
         r["error"] = ("terminated by signal %d" % -rc) if rc < 0 else ("exit status %d" % rc)
-    if r["error"] is None:
-        try:
-            with open(stats) as f:
-                r["stats"] = json.load(f)
-        except (OSError, ValueError) as e:
-            r["error"] = "exit status 0 but no readable stats JSON (%s)" % e
-    if r["error"] is None and not os.path.isfile(png):
-        r["error"] = "exit status 0 but no screenshot"
+    load_run_outputs(r, stats, png, "exit status 0 but no screenshot")
     with open(meta_file, "w") as f:
         json.dump({k: r.get(k) for k in ("command", "started", "wall_seconds", "cpu_seconds", "returncode",
                                          "error", "error_lines", "load_before", "other_cpu_seconds",
