@@ -84,7 +84,9 @@ bool ReadColorMapPreset(const std::string& file, ColorMap& map, std::string& err
   return false;
 }
 
-void ApplyColorMap(const ColorMap& map, const double range[2], vtkColorTransferFunction* color,
+void ApplyColorMap(const ColorMap& map,
+  const double range[2],
+  vtkColorTransferFunction* color,
   vtkPiecewiseFunction* opacity)
 {
   bool normalised = true;
@@ -100,8 +102,8 @@ void ApplyColorMap(const ColorMap& map, const double range[2], vtkColorTransferF
   color->RemoveAllPoints();
   for (size_t i = 0; i < map.RGBPoints.size(); i += 4)
   {
-    color->AddRGBPoint(x(map.RGBPoints[i]), map.RGBPoints[i + 1], map.RGBPoints[i + 2],
-      map.RGBPoints[i + 3]);
+    color->AddRGBPoint(
+      x(map.RGBPoints[i]), map.RGBPoints[i + 1], map.RGBPoints[i + 2], map.RGBPoints[i + 3]);
   }
   opacity->RemoveAllPoints();
   if (map.Points.empty())
@@ -115,8 +117,10 @@ void ApplyColorMap(const ColorMap& map, const double range[2], vtkColorTransferF
   }
 }
 
-bool ApplyOpacityPreset(const std::string& name, const double range[2],
-  vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity)
+bool ApplyOpacityPreset(const std::string& name,
+  const double range[2],
+  vtkColorTransferFunction* color,
+  vtkPiecewiseFunction* opacity)
 {
   double peak;
   if (name == "most-dense")
@@ -194,8 +198,7 @@ bool ApplyCameraPreset(const std::string& name, const double b[6], vtkCamera* ca
     return false;
   }
   camera->SetFocalPoint(focal);
-  camera->SetPosition(
-    focal[0] + dist * dir[0], focal[1] + dist * dir[1], focal[2] + dist * dir[2]);
+  camera->SetPosition(focal[0] + dist * dir[0], focal[1] + dist * dir[1], focal[2] + dist * dir[2]);
   camera->SetViewUp(0, 1, 0);
   camera->SetViewAngle(angle);
   camera->ParallelProjectionOff();

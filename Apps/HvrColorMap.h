@@ -27,14 +27,18 @@ bool ReadColorMapPreset(const std::string& file, ColorMap& map, std::string& err
 /// Fills the functions from the preset. Without opacity Points, the opacity is a ramp from 0
 /// to 1 over the scalar range. Positions are used as they are (ParaView's presets are
 /// usually normalised to [0, 1]: those, i.e. all x in [0, 1], are rescaled to `range`).
-void ApplyColorMap(const ColorMap& map, const double range[2], vtkColorTransferFunction* color,
+void ApplyColorMap(const ColorMap& map,
+  const double range[2],
+  vtkColorTransferFunction* color,
   vtkPiecewiseFunction* opacity);
 
 /// The paper's five transfer-function opacities (Figure 5): most-dense, dense, medium, light,
 /// most-light. Colour: an inferno-like ramp over the range; opacity 0 on the lowest tenth of
 /// the range, then a linear ramp to a peak of 1, 0.6, 0.3, 0.12 or 0.05 at the maximum.
-bool ApplyOpacityPreset(const std::string& name, const double range[2],
-  vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity);
+bool ApplyOpacityPreset(const std::string& name,
+  const double range[2],
+  vtkColorTransferFunction* color,
+  vtkPiecewiseFunction* opacity);
 
 /// The paper's three camera positions (Figure 4), relative to the bounds, view angle 30:
 /// zoom-out sees the whole bounding sphere; mid-zoom is twice as close to the centre;

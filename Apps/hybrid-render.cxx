@@ -8,12 +8,11 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkDummyController.h"
+#include "vtkEnzoLikeSource.h"
 #include "vtkExtractCells.h"
 #include "vtkIdList.h"
 #include "vtkMPIController.h"
 #include "vtkMultiProcessController.h"
-#include "vtk_mpi.h"
-#include "vtkEnzoLikeSource.h"
 #include "vtkNew.h"
 #include "vtkOpenGLProjectedTetrahedraMapper.h"
 #include "vtkPNGWriter.h"
@@ -31,6 +30,7 @@
 #include "vtkWindowToImageFilter.h"
 #include "vtkXMLPUnstructuredGridReader.h"
 #include "vtkXMLUnstructuredGridReader.h"
+#include "vtk_mpi.h"
 
 #include "HvrColorMap.h"
 
@@ -125,8 +125,7 @@ bool LaunchedByMPI()
 
 double Now()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-    .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 double ParseNumber(const std::string& flag, const std::string& s)
@@ -177,8 +176,10 @@ enum class Split
   None
 };
 
-vtkSmartPointer<vtkUnstructuredGrid> SplitCells(
-  vtkUnstructuredGrid* grid, int piece, int pieces, Split how)
+vtkSmartPointer<vtkUnstructuredGrid> SplitCells(vtkUnstructuredGrid* grid,
+  int piece,
+  int pieces,
+  Split how)
 {
   const vtkIdType n = grid->GetNumberOfCells();
   vtkNew<vtkIdList> keep;
@@ -221,10 +222,11 @@ vtkSmartPointer<vtkUnstructuredGrid> SplitCells(
       }
       const int left = np / 2;
       const size_t mid = lo + (hi - lo) * left / np;
-      std::nth_element(ids.begin() + lo, ids.begin() + mid, ids.begin() + hi,
+      std::nth_element(ids.begin() + lo,
+        ids.begin() + mid,
+        ids.begin() + hi,
         [&](vtkIdType a, vtkIdType b) {
-          return centre[a][axis] < centre[b][axis] ||
-            (centre[a][axis] == centre[b][axis] && a < b);
+          return centre[a][axis] < centre[b][axis] || (centre[a][axis] == centre[b][axis] && a < b);
         });
       if (piece < p0 + left)
       {
@@ -264,7 +266,8 @@ vtkSmartPointer<vtkUnstructuredGrid> SplitCells(
 
 bool EndsWith(const std::string& s, const std::string& suffix)
 {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+    s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 } // namespace
 
@@ -286,11 +289,32 @@ int main(int argc, char* argv[])
   Controller = controller;
   const int rank = Rank(), ranks = Ranks();
   std::map<std::string, std::string> opt;
-  const std::vector<std::string> valued = { "--dataset", "--cells", "--seed", "--input", "--array",
-    "--tf", "--colormap", "--unit-distance", "--camera", "--camera-position", "--focal-point",
-    "--view-up", "--view-angle", "--parallel-scale", "--size", "--samples", "--threads",
-    "--termination", "--background", "--output", "--stats", "--frames", "--mapper", "--mode",
-    "--threshold", "--split" };
+  const std::vector<std::string> valued = { "--dataset",
+    "--cells",
+    "--seed",
+    "--input",
+    "--array",
+    "--tf",
+    "--colormap",
+    "--unit-distance",
+    "--camera",
+    "--camera-position",
+    "--focal-point",
+    "--view-up",
+    "--view-angle",
+    "--parallel-scale",
+    "--size",
+    "--samples",
+    "--threads",
+    "--termination",
+    "--background",
+    "--output",
+    "--stats",
+    "--frames",
+    "--mapper",
+    "--mode",
+    "--threshold",
+    "--split" };
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -348,10 +372,14 @@ int main(int argc, char* argv[])
     width = static_cast<int>(ParseInt("--size", s.substr(0, x), 1, 16384));
     height = static_cast<int>(ParseInt("--size", s.substr(x + 1), 1, 16384));
   }
-  const int samples = has("--samples") ? static_cast<int>(ParseInt("--samples", opt["--samples"], 1, 1000000)) : 512;
-  const int threads = has("--threads") ? static_cast<int>(ParseInt("--threads", opt["--threads"], 0, 1024)) : 0;
-  const int frames = has("--frames") ? static_cast<int>(ParseInt("--frames", opt["--frames"], 1, 1000)) : 1;
-  const double termination = has("--termination") ? ParseNumber("--termination", opt["--termination"]) : 0.999;
+  const int samples =
+    has("--samples") ? static_cast<int>(ParseInt("--samples", opt["--samples"], 1, 1000000)) : 512;
+  const int threads =
+    has("--threads") ? static_cast<int>(ParseInt("--threads", opt["--threads"], 0, 1024)) : 0;
+  const int frames =
+    has("--frames") ? static_cast<int>(ParseInt("--frames", opt["--frames"], 1, 1000)) : 1;
+  const double termination =
+    has("--termination") ? ParseNumber("--termination", opt["--termination"]) : 0.999;
   if (termination <= 0 || termination > 1)
   {
     Fail("--termination must be in (0, 1]");
@@ -370,7 +398,8 @@ int main(int argc, char* argv[])
   double threshold = -1;
   if (has("--threshold") && opt["--threshold"] != "auto")
   {
-    threshold = opt["--threshold"] == "inf" ? VTK_DOUBLE_MAX : ParseNumber("--threshold", opt["--threshold"]);
+    threshold =
+      opt["--threshold"] == "inf" ? VTK_DOUBLE_MAX : ParseNumber("--threshold", opt["--threshold"]);
     if (threshold < 0)
     {
       Fail("--threshold must be a non-negative number, auto or inf");
@@ -470,7 +499,9 @@ int main(int argc, char* argv[])
     if (ranks > 1)
     {
       const double t = Now();
-      grid = SplitCells(grid, rank, ranks,
+      grid = SplitCells(grid,
+        rank,
+        ranks,
         split == "spatial" ? Split::Spatial : (split == "none" ? Split::None : Split::Random));
       distributeSeconds = Now() - t;
     }
@@ -487,8 +518,8 @@ int main(int argc, char* argv[])
                      : grid->GetPointData()->GetArray(opt["--array"].c_str());
     if (!array)
     {
-      Fail(std::string("no ") + (cellData ? "cell" : "point") + " array named '" +
-          opt["--array"] + "'",
+      Fail(std::string("no ") + (cellData ? "cell" : "point") + " array named '" + opt["--array"] +
+          "'",
         1);
     }
   }
@@ -504,8 +535,8 @@ int main(int argc, char* argv[])
   }
   if (array->GetNumberOfComponents() != 1)
   {
-    Fail("array '" + std::string(array->GetName() ? array->GetName() : "") +
-        "' has " + std::to_string(array->GetNumberOfComponents()) + " components; need 1",
+    Fail("array '" + std::string(array->GetName() ? array->GetName() : "") + "' has " +
+        std::to_string(array->GetNumberOfComponents()) + " components; need 1",
       1);
   }
   double range[2];
@@ -613,8 +644,8 @@ int main(int argc, char* argv[])
   used->SetInputData(grid);
   if (has("--array"))
   {
-    used->SetScalarMode(cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
-                                 : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+    used->SetScalarMode(
+      cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
     used->SelectScalarArray(opt["--array"].c_str());
   }
   else
@@ -715,8 +746,12 @@ int main(int argc, char* argv[])
   {
     // VTK's mappers report no phases: the frame is the window render.
     char buf[256];
-    std::snprintf(buf, sizeof(buf), "{\n  \"total_seconds\": %.9g,\n  \"image\": [%d, %d]\n}\n",
-      0.0, width, height);
+    std::snprintf(buf,
+      sizeof(buf),
+      "{\n  \"total_seconds\": %.9g,\n  \"image\": [%d, %d]\n}\n",
+      0.0,
+      width,
+      height);
     statsJSON = buf;
   }
 
@@ -747,8 +782,15 @@ int main(int argc, char* argv[])
   }
   std::printf("hybrid-render: %s, %lld cells, %d x %d, %d samples per ray, tf %s, camera %s, "
               "%d rank(s), mode %s\n",
-    datasetName.c_str(), static_cast<long long>(cellsSum), width, height, samples,
-    tfName.c_str(), cameraName.c_str(), ranks, ranks > 1 ? mode.c_str() : "serial");
+    datasetName.c_str(),
+    static_cast<long long>(cellsSum),
+    width,
+    height,
+    samples,
+    tfName.c_str(),
+    cameraName.c_str(),
+    ranks,
+    ranks > 1 ? mode.c_str() : "serial");
   std::printf("load (apart from the frame): %.4f s", loadSeconds);
   if (ranks > 1)
   {
@@ -774,13 +816,21 @@ int main(int argc, char* argv[])
     std::string json = statsJSON;
     const size_t close = json.rfind('}');
     char extra[512];
-    std::snprintf(extra, sizeof(extra),
-      ",\n  \"load_seconds\": %.9g,\n  \"distribute_seconds\": %.9g,\n  \"render_window_seconds\": %.9g,\n  \"mapper\": \"%s\",\n  \"dataset\": \"%s\",\n"
+    std::snprintf(extra,
+      sizeof(extra),
+      ",\n  \"load_seconds\": %.9g,\n  \"distribute_seconds\": %.9g,\n  \"render_window_seconds\": "
+      "%.9g,\n  \"mapper\": \"%s\",\n  \"dataset\": \"%s\",\n"
       "  \"input_cells\": %lld,\n  \"transfer_function\": \"%s\",\n  \"camera\": \"%s\",\n"
       "  \"unit_distance\": %.9g\n",
-      loadSeconds, distributeSeconds, renderSeconds, mapperName.c_str(), has("--dataset") ? "enzo" : "file",
-      static_cast<long long>(cellsSum), has("--colormap") ? "colormap" : tfName.c_str(),
-      cameraName.c_str(), unit);
+      loadSeconds,
+      distributeSeconds,
+      renderSeconds,
+      mapperName.c_str(),
+      has("--dataset") ? "enzo" : "file",
+      static_cast<long long>(cellsSum),
+      has("--colormap") ? "colormap" : tfName.c_str(),
+      cameraName.c_str(),
+      unit);
     // Drop the closing newline before '}' and append our members.
     size_t cut = close;
     while (cut > 0 && (json[cut - 1] == '\n' || json[cut - 1] == ' '))

@@ -48,7 +48,9 @@ bool HvrImageDraw::Draw(vtkRenderer* ren, int width, int height, const unsigned 
   this->Texture->SetWrapS(vtkTextureObject::ClampToEdge);
   this->Texture->SetWrapT(vtkTextureObject::ClampToEdge);
   if (!this->Texture->Create2DFromRaw(static_cast<unsigned int>(width),
-        static_cast<unsigned int>(height), 4, VTK_UNSIGNED_CHAR,
+        static_cast<unsigned int>(height),
+        4,
+        VTK_UNSIGNED_CHAR,
         const_cast<unsigned char*>(rgba)))
   {
     return false;

@@ -8,11 +8,11 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
-#include "vtkMath.h"
 #include "vtkMPICommunicator.h"
 #include "vtkMPIController.h"
-#include "vtkMultiProcessController.h"
+#include "vtkMath.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOutputWindow.h"
@@ -28,8 +28,8 @@
 #include "vtkVolumeProperty.h"
 
 #include "HvrDistributed.h"
-#include "HvrImageDraw.h"
 #include "HvrFrame.h"
+#include "HvrImageDraw.h"
 #include "HvrStatsReport.h"
 #include "HvrTetrahedralize.h"
 
@@ -48,19 +48,20 @@ namespace
 {
 double Now()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-    .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // hvr::ParallelFor on vtkSMPTools.
 hvr::ParallelFor SMPFor()
 {
-  return [](int64_t n, int64_t grain, const hvr::RangeFunction& f) {
+  return [](int64_t n, int64_t grain, const hvr::RangeFunction& f)
+  {
     if (n <= 0)
     {
       return;
     }
-    vtkSMPTools::For(static_cast<vtkIdType>(0), static_cast<vtkIdType>(n),
+    vtkSMPTools::For(static_cast<vtkIdType>(0),
+      static_cast<vtkIdType>(n),
       static_cast<vtkIdType>(std::max<int64_t>(1, grain)),
       [&f](vtkIdType b, vtkIdType e) { f(b, e); });
   };
@@ -98,14 +99,15 @@ public:
   void AllReduce(double* v, int n, hvr::ReduceOp op) override
   {
     std::vector<double> out(n);
-    const int o = op == hvr::ReduceOp::Min ? vtkCommunicator::MIN_OP
-                                          : (op == hvr::ReduceOp::Max ? vtkCommunicator::MAX_OP
-                                                                     : vtkCommunicator::SUM_OP);
+    const int o = op == hvr::ReduceOp::Min
+      ? vtkCommunicator::MIN_OP
+      : (op == hvr::ReduceOp::Max ? vtkCommunicator::MAX_OP : vtkCommunicator::SUM_OP);
     this->C->AllReduce(v, out.data(), n, o);
     std::copy(out.begin(), out.end(), v);
   }
   bool Exchange(const std::vector<std::vector<uint8_t>>& out,
-    std::vector<std::vector<uint8_t>>& in, std::string& error) override
+    std::vector<std::vector<uint8_t>>& in,
+    std::string& error) override
   {
     const int n = this->Size(), me = this->Rank();
     std::vector<vtkIdType> mine(n), all(static_cast<size_t>(n) * n);
@@ -137,7 +139,10 @@ public:
             continue;
           }
           mpi->NoBlockSend(reinterpret_cast<const char*>(out[d].data()),
-            static_cast<int>(out[d].size()), d, Tag, req[nreq++]);
+            static_cast<int>(out[d].size()),
+            d,
+            Tag,
+            req[nreq++]);
         }
       }
       for (int s = 0; s < n; ++s)
@@ -145,7 +150,10 @@ public:
         if (s != me && !in[s].empty())
         {
           ok = this->C->Receive(reinterpret_cast<char*>(in[s].data()),
-                 static_cast<vtkIdType>(in[s].size()), s, Tag) != 0 && ok;
+                 static_cast<vtkIdType>(in[s].size()),
+                 s,
+                 Tag) != 0 &&
+            ok;
         }
       }
       if (nreq)
@@ -164,18 +172,25 @@ public:
             continue;
           }
           const int other = me == a ? b : a;
-          auto send = [&]() {
+          auto send = [&]()
+          {
             if (!out[other].empty())
             {
               this->C->Send(reinterpret_cast<const char*>(out[other].data()),
-                static_cast<vtkIdType>(out[other].size()), other, Tag);
+                static_cast<vtkIdType>(out[other].size()),
+                other,
+                Tag);
             }
           };
-          auto recv = [&]() {
+          auto recv = [&]()
+          {
             if (!in[other].empty())
             {
               ok = this->C->Receive(reinterpret_cast<char*>(in[other].data()),
-                     static_cast<vtkIdType>(in[other].size()), other, Tag) != 0 && ok;
+                     static_cast<vtkIdType>(in[other].size()),
+                     other,
+                     Tag) != 0 &&
+                ok;
             }
           };
           if (me == a)
@@ -197,7 +212,8 @@ public:
     }
     return ok;
   }
-  void Gather(const std::vector<uint8_t>& mine, std::vector<std::vector<uint8_t>>& all,
+  void Gather(const std::vector<uint8_t>& mine,
+    std::vector<std::vector<uint8_t>>& all,
     int root) override
   {
     const int n = this->Size(), me = this->Rank();
@@ -242,15 +258,16 @@ static std::string SerialMembers(const hvr::FrameStats& r, const char* mode)
 {
   std::ostringstream o;
   o << "\"mode\": \"" << mode << "\",\n  \"ranks\": 1,\n  \"load_imbalance\": 1,\n"
-    << "  \"bytes_sent\": 0,\n  \"threshold\": null,\n  \"per_rank\": [\n    {\"rank\": 0, \"phases\": {";
+    << "  \"bytes_sent\": 0,\n  \"threshold\": null,\n  \"per_rank\": [\n    {\"rank\": 0, "
+       "\"phases\": {";
   for (size_t i = 0; i < r.Phases.size(); ++i)
   {
     o << (i ? ", " : "") << hvr::JSONString(r.Phases[i].first) << ": " << r.Phases[i].second;
   }
   o << "}, \"busy_seconds\": " << r.TotalSeconds << ", \"cells\": {\"total\": " << r.Cells.Total
-    << ", \"small\": " << r.Cells.Visible << ", \"large\": 0, \"culled\": "
-    << r.Cells.CulledFrustum + r.Cells.CulledOpacity << "}, \"samples\": " << r.Sampling.Samples
-    << ", \"partials_made\": " << r.Sampling.Partials
+    << ", \"small\": " << r.Cells.Visible
+    << ", \"large\": 0, \"culled\": " << r.Cells.CulledFrustum + r.Cells.CulledOpacity
+    << "}, \"samples\": " << r.Sampling.Samples << ", \"partials_made\": " << r.Sampling.Partials
     << ", \"partials_sent\": 0, \"partials_received\": 0, \"bytes_sent\": 0}\n  ]";
   return o.str();
 }
@@ -321,8 +338,9 @@ double* vtkHybridUnstructuredVolumeMapper::GetBounds()
 
 void vtkHybridUnstructuredVolumeMapper::UpdateGlobalBounds()
 {
-  double local[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX,
-    VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double local[6] = {
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX
+  };
   vtkDataSet* input = this->GetInput();
   if (input && input->GetNumberOfPoints() > 0)
   {
@@ -430,15 +448,18 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // --- Input -> tetrahedra (only when something changed).
   int cellFlag = -1;
-  vtkDataArray* scalars = input ? vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag) : nullptr;
+  vtkDataArray* scalars = input
+    ? vtkAbstractMapper::GetScalars(
+        input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag)
+    : nullptr;
   // An empty piece (common on some ranks) is valid even without arrays.
   const bool emptyPiece = input && input->GetNumberOfCells() == 0;
   double matrix[16];
   vtkMatrix4x4::DeepCopy(matrix, vol->GetMatrix());
-  const bool changed = input && (!in.Valid || in.Input != input || in.InputTime != input->GetMTime() ||
-    in.ScalarArray != scalars || (scalars && in.ScalarTime != scalars->GetMTime()) ||
-    in.CellFlag != cellFlag || !std::equal(matrix, matrix + 16, in.Matrix));
+  const bool changed = input &&
+    (!in.Valid || in.Input != input || in.InputTime != input->GetMTime() ||
+      in.ScalarArray != scalars || (scalars && in.ScalarTime != scalars->GetMTime()) ||
+      in.CellFlag != cellFlag || !std::equal(matrix, matrix + 16, in.Matrix));
   in.PrepareSeconds = 0;
   if (changed)
   {
@@ -496,8 +517,10 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->RenderPrepared(ren, vol, tStart, parallel);
 }
 
-void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
-  vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol)
+void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(vtkUnstructuredGridBase* input,
+  vtkDataArray* scalars,
+  int cellFlag,
+  vtkVolume* vol)
 {
   Internals& in = *this->Internal;
   {
@@ -525,7 +548,8 @@ void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
         pointScalars[i] = static_cast<float>(scalars->GetComponent(i, 0));
       }
     }
-    hvr::Tetrahedralizer split(in.Points.data(), npts, in.CellScalars ? nullptr : pointScalars.data());
+    hvr::Tetrahedralizer split(
+      in.Points.data(), npts, in.CellScalars ? nullptr : pointScalars.data());
     int64_t lowDim = 0, unsupported = 0, badIds = 0, malformed = 0;
     int firstUnsupported = -1;
     in.Tets.reserve(4 * static_cast<size_t>(ncells));
@@ -581,7 +605,8 @@ void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
       const int made = split.Split(type, corner, in.Tets);
       if (in.CellScalars)
       {
-        cellScalars.insert(cellScalars.end(), made, static_cast<float>(scalars->GetComponent(c, 0)));
+        cellScalars.insert(
+          cellScalars.end(), made, static_cast<float>(scalars->GetComponent(c, 0)));
       }
     }
     in.Points.insert(in.Points.end(), split.ExtraPoints.begin(), split.ExtraPoints.end());
@@ -634,16 +659,18 @@ void vtkHybridUnstructuredVolumeMapper::BuildTetrahedra(
     }
     if (badIds || malformed)
     {
-      vtkWarningMacro("Skipped " << badIds << " cells with point ids out of range and "
-                                 << malformed << " cells with a wrong number of points.");
+      vtkWarningMacro("Skipped " << badIds << " cells with point ids out of range and " << malformed
+                                 << " cells with a wrong number of points.");
     }
     in.HasRange = lo <= hi;
     in.Valid = true;
   }
 }
 
-void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
-  vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel)
+void vtkHybridUnstructuredVolumeMapper::RenderPrepared(vtkRenderer* ren,
+  vtkVolume* vol,
+  double tStart,
+  bool parallel)
 {
   Internals& in = *this->Internal;
   vtkMultiProcessController* controller = this->Controller;
@@ -662,9 +689,8 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   if (cam->GetUseHorizontalViewAngle() && height > 0)
   {
     const double aspect = static_cast<double>(width) / height;
-    hc.ViewAngle = 2.0 *
-      std::atan(std::tan(hc.ViewAngle * 0.5 * vtkMath::Pi() / 180.0) / aspect) * 180.0 /
-      vtkMath::Pi();
+    hc.ViewAngle = 2.0 * std::atan(std::tan(hc.ViewAngle * 0.5 * vtkMath::Pi() / 180.0) / aspect) *
+      180.0 / vtkMath::Pi();
   }
   double clip[2];
   cam->GetClippingRange(clip);
@@ -687,16 +713,23 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   // image size, a usable camera, and the reduced clipping and scalar ranges.
   if (parallel)
   {
-    double agree[9] = { viewOk ? 1.0 : 0.0, static_cast<double>(width),
-      -static_cast<double>(width), static_cast<double>(height), -static_cast<double>(height),
-      hc.Near, -hc.Far, range[0], -range[1] };
+    double agree[9] = { viewOk ? 1.0 : 0.0,
+      static_cast<double>(width),
+      -static_cast<double>(width),
+      static_cast<double>(height),
+      -static_cast<double>(height),
+      hc.Near,
+      -hc.Far,
+      range[0],
+      -range[1] };
     double out[9];
     controller->AllReduce(agree, out, 9, vtkCommunicator::MIN_OP);
     if (out[0] == 0.0 || out[1] != -out[2] || out[3] != -out[4])
     {
       if (width <= 0 || height <= 0)
       {
-        vtkWarningMacro("Zero-size viewport (" << width << " x " << height << "): nothing to render.");
+        vtkWarningMacro(
+          "Zero-size viewport (" << width << " x " << height << "): nothing to render.");
       }
       else if (!viewOk)
       {
@@ -720,7 +753,8 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   {
     if (width <= 0 || height <= 0)
     {
-      vtkWarningMacro("Zero-size viewport (" << width << " x " << height << "): nothing to render.");
+      vtkWarningMacro(
+        "Zero-size viewport (" << width << " x " << height << "): nothing to render.");
       return;
     }
     if (!viewOk)
@@ -787,28 +821,31 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   bool ok = false;
   std::vector<float> tileImage;
   const std::vector<float>* image = &in.Result.RGBA;
-  vtkSMPTools::LocalScope(vtkSMPTools::Config{ this->NumberOfThreads, backend, false }, [&]() {
-    in.Threads = vtkSMPTools::GetEstimatedNumberOfThreads();
-    in.Backend = vtkSMPTools::GetBackend();
-    if (!parallel)
+  vtkSMPTools::LocalScope(vtkSMPTools::Config{ this->NumberOfThreads, backend, false },
+    [&]()
     {
-      ok = hvr::RenderFrame(in.Mesh(), view, in.TF, options, SMPFor(), in.Result);
-      return;
-    }
-    hvr::DistributedOptions dopt;
-    dopt.Mode = this->Mode == OBJECT_ORDER ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid;
-    dopt.Threshold = this->Threshold >= VTK_DOUBLE_MAX ? std::numeric_limits<double>::infinity()
-                                                      : this->Threshold;
-    dopt.CollectRank = this->ImageCollection == COLLECT_ON_ALL
-      ? -1
-      : (this->ImageCollection == COLLECT_NONE ? -2 : 0);
-    ControllerComm comm(controller);
-    ok = hvr::RenderDistributed(in.Mesh(), view, in.TF, options, dopt, comm, SMPFor(), in.Parallel);
-  });
+      in.Threads = vtkSMPTools::GetEstimatedNumberOfThreads();
+      in.Backend = vtkSMPTools::GetBackend();
+      if (!parallel)
+      {
+        ok = hvr::RenderFrame(in.Mesh(), view, in.TF, options, SMPFor(), in.Result);
+        return;
+      }
+      hvr::DistributedOptions dopt;
+      dopt.Mode = this->Mode == OBJECT_ORDER ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid;
+      dopt.Threshold = this->Threshold >= VTK_DOUBLE_MAX ? std::numeric_limits<double>::infinity()
+                                                         : this->Threshold;
+      dopt.CollectRank = this->ImageCollection == COLLECT_ON_ALL
+        ? -1
+        : (this->ImageCollection == COLLECT_NONE ? -2 : 0);
+      ControllerComm comm(controller);
+      ok =
+        hvr::RenderDistributed(in.Mesh(), view, in.TF, options, dopt, comm, SMPFor(), in.Parallel);
+    });
   if (!ok)
   {
-    vtkErrorMacro("Rendering failed: "
-      << (parallel ? in.Parallel.Error : std::string("invalid view")));
+    vtkErrorMacro(
+      "Rendering failed: " << (parallel ? in.Parallel.Error : std::string("invalid view")));
     return;
   }
   hvr::FrameStats report;
@@ -831,7 +868,8 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
           const size_t l = static_cast<size_t>(y - pr.Own.Y0) * tw + (x - pr.Own.X0);
           if (pr.Own.Mask[l])
           {
-            std::copy(&pr.Own.RGBA[4 * l], &pr.Own.RGBA[4 * l] + 4,
+            std::copy(&pr.Own.RGBA[4 * l],
+              &pr.Own.RGBA[4 * l] + 4,
               &tileImage[4 * (static_cast<size_t>(y) * width + x)]);
           }
         }
@@ -901,14 +939,17 @@ void vtkHybridUnstructuredVolumeMapper::RenderPrepared(
   in.DrawSeconds = Now() - tDraw;
   in.FrameSeconds = Now() - tStart - in.PrepareSeconds;
 
-  const double known = parallel ? in.Parallel.PerRank[controller->GetLocalProcessId()].Seconds[hvr::RankStats::Total]
-                                : report.TotalSeconds;
-  report.Phases.insert(report.Phases.begin(), { "setup", in.FrameSeconds - known - in.DrawSeconds });
+  const double known = parallel
+    ? in.Parallel.PerRank[controller->GetLocalProcessId()].Seconds[hvr::RankStats::Total]
+    : report.TotalSeconds;
+  report.Phases.insert(
+    report.Phases.begin(), { "setup", in.FrameSeconds - known - in.DrawSeconds });
   report.Phases.push_back({ "draw", in.DrawSeconds });
   report.TotalSeconds = in.FrameSeconds;
   std::vector<std::pair<std::string, std::string>> extra = { { "prepare_seconds",
                                                                std::to_string(in.PrepareSeconds) },
-    { "threads", std::to_string(in.Threads) }, { "smp_backend", hvr::JSONString(in.Backend) } };
+    { "threads", std::to_string(in.Threads) },
+    { "smp_backend", hvr::JSONString(in.Backend) } };
   const std::string members = parallel
     ? hvr::DistributedJSONMembers(
         in.Parallel, this->Mode == OBJECT_ORDER ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid)

@@ -278,8 +278,10 @@ private:
   vtkHybridUnstructuredVolumeMapper(const vtkHybridUnstructuredVolumeMapper&) = delete;
   void operator=(const vtkHybridUnstructuredVolumeMapper&) = delete;
 
-  void BuildTetrahedra(
-    vtkUnstructuredGridBase* input, vtkDataArray* scalars, int cellFlag, vtkVolume* vol);
+  void BuildTetrahedra(vtkUnstructuredGridBase* input,
+    vtkDataArray* scalars,
+    int cellFlag,
+    vtkVolume* vol);
   void RenderPrepared(vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel);
 
   struct Internals;

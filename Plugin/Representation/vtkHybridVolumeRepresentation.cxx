@@ -16,9 +16,9 @@
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOutlineSource.h"
-#include "vtkPointData.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
+#include "vtkPointData.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnstructuredGrid.h"
@@ -102,8 +102,9 @@ int vtkHybridVolumeRepresentation::FillInputPortInformation(int, vtkInformation*
   return 1;
 }
 
-int vtkHybridVolumeRepresentation::RequestData(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkHybridVolumeRepresentation::RequestData(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkMath::UninitializeBounds(this->DataBounds);
   this->DataSize = 0;
@@ -114,8 +115,8 @@ int vtkHybridVolumeRepresentation::RequestData(
     grid = ::LocalGrid(vtkDataObject::GetData(inputVector[0], 0), skipped);
     if (skipped > 0)
     {
-      vtkWarningMacro("Hybrid Volume renders datasets only; skipped " << skipped
-                                                                      << " non-dataset blocks.");
+      vtkWarningMacro(
+        "Hybrid Volume renders datasets only; skipped " << skipped << " non-dataset blocks.");
     }
   }
   if (!grid)
@@ -140,8 +141,9 @@ int vtkHybridVolumeRepresentation::RequestData(
   return this->Superclass::RequestData(request, inputVector, outputVector);
 }
 
-int vtkHybridVolumeRepresentation::ProcessViewRequest(
-  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+int vtkHybridVolumeRepresentation::ProcessViewRequest(vtkInformationRequestKey* request_type,
+  vtkInformation* inInfo,
+  vtkInformation* outInfo)
 {
   if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
   {

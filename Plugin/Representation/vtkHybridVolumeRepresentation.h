@@ -26,9 +26,9 @@
 #define vtkHybridVolumeRepresentation_h
 
 #include "HybridVolumeRepresentationModule.h" // for export macro
-#include "vtkNew.h"                              // for vtkNew
-#include "vtkSmartPointer.h"                     // for vtkSmartPointer
-#include "vtkUnstructuredGrid.h"                  // for vtkNew<vtkUnstructuredGrid>
+#include "vtkNew.h"                           // for vtkNew
+#include "vtkSmartPointer.h"                  // for vtkSmartPointer
+#include "vtkUnstructuredGrid.h"              // for vtkNew<vtkUnstructuredGrid>
 #include "vtkVolumeRepresentation.h"
 
 #include <string> // for std::string
@@ -43,7 +43,8 @@ public:
   vtkTypeMacro(vtkHybridVolumeRepresentation, vtkVolumeRepresentation);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+  int ProcessViewRequest(vtkInformationRequestKey* request_type,
+    vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
   ///@{

@@ -28,9 +28,11 @@ public:
   /// Direct send: out[d] goes to rank d (out.size() == Size(), out[Rank()] is delivered
   /// locally); in[s] receives what rank s sent. Returns false on a transport error.
   virtual bool Exchange(const std::vector<std::vector<uint8_t>>& out,
-    std::vector<std::vector<uint8_t>>& in, std::string& error) = 0;
+    std::vector<std::vector<uint8_t>>& in,
+    std::string& error) = 0;
   /// Gathers each rank's buffer to `root` (all ranks if root < 0): all[s] from rank s.
-  virtual void Gather(const std::vector<uint8_t>& mine, std::vector<std::vector<uint8_t>>& all,
+  virtual void Gather(const std::vector<uint8_t>& mine,
+    std::vector<std::vector<uint8_t>>& all,
     int root) = 0;
 };
 
@@ -42,12 +44,14 @@ public:
   int Size() const override { return 1; }
   void AllReduce(double*, int, ReduceOp) override {}
   bool Exchange(const std::vector<std::vector<uint8_t>>& out,
-    std::vector<std::vector<uint8_t>>& in, std::string&) override
+    std::vector<std::vector<uint8_t>>& in,
+    std::string&) override
   {
     in = out;
     return true;
   }
-  void Gather(const std::vector<uint8_t>& mine, std::vector<std::vector<uint8_t>>& all,
+  void Gather(const std::vector<uint8_t>& mine,
+    std::vector<std::vector<uint8_t>>& all,
     int) override
   {
     all.assign(1, mine);

@@ -7,7 +7,8 @@ namespace hvr
 {
 int64_t CompositePixel(Partial* begin, Partial* end, float acc[4])
 {
-  if (!std::is_sorted(begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; }))
+  if (!std::is_sorted(
+        begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; }))
   {
     std::sort(begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; });
   }
@@ -27,7 +28,9 @@ int64_t CompositePixel(Partial* begin, Partial* end, float acc[4])
   return overlaps;
 }
 
-void CompositePartials(PartialImage& in, const ParallelFor& pfor, std::vector<float>& rgba,
+void CompositePartials(PartialImage& in,
+  const ParallelFor& pfor,
+  std::vector<float>& rgba,
   CompositeStats& stats)
 {
   const int64_t npix = static_cast<int64_t>(in.Width) * in.Height;
@@ -40,14 +43,17 @@ void CompositePartials(PartialImage& in, const ParallelFor& pfor, std::vector<fl
   }
   std::atomic<int64_t> overlaps(0);
   Partial* data = in.Partials.data();
-  pfor(npix, 4096, [&](int64_t b, int64_t e) {
-    int64_t local = 0;
-    for (int64_t p = b; p < e; ++p)
+  pfor(npix,
+    4096,
+    [&](int64_t b, int64_t e)
     {
-      local += CompositePixel(data + in.Offsets[p], data + in.Offsets[p + 1], &rgba[4 * p]);
-    }
-    overlaps += local;
-  });
+      int64_t local = 0;
+      for (int64_t p = b; p < e; ++p)
+      {
+        local += CompositePixel(data + in.Offsets[p], data + in.Offsets[p + 1], &rgba[4 * p]);
+      }
+      overlaps += local;
+    });
   stats.Overlaps = overlaps.load();
 }
 } // namespace hvr

@@ -20,7 +20,9 @@ struct CompositeStats
 /// Composites the partials of pixels [0, W*H) of `in` into premultiplied RGBA floats
 /// (4 per pixel, row 0 at the bottom). Partials within a pixel may come in any order; they
 /// are sorted in place.
-void CompositePartials(PartialImage& in, const ParallelFor& pfor, std::vector<float>& rgba,
+void CompositePartials(PartialImage& in,
+  const ParallelFor& pfor,
+  std::vector<float>& rgba,
   CompositeStats& stats);
 
 /// Sorts a pixel's partials by First and composites them into acc (front to back).

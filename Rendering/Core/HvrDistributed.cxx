@@ -15,8 +15,7 @@ constexpr double Inf = std::numeric_limits<double>::infinity();
 
 double Now()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-    .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Times spent inside communicator calls (waiting and transfer), to separate busy time.
@@ -33,8 +32,11 @@ public:
     this->C.AllReduce(v, n, op);
     this->Seconds += Now() - t;
   }
-  bool Exchange(const std::vector<Bytes>& out, std::vector<Bytes>& in, std::string& err,
-    double& sent, double& received)
+  bool Exchange(const std::vector<Bytes>& out,
+    std::vector<Bytes>& in,
+    std::string& err,
+    double& sent,
+    double& received)
   {
     const double t = Now();
     const bool ok = this->C.Exchange(out, in, err);
@@ -78,7 +80,8 @@ double ChooseThreshold(const std::vector<std::vector<double>>& hist, int N)
 {
   // Candidate c in [-1, Bins-1]: cells with Bin(est) > c are large (T = 2^(c+1) - 1);
   // c = Bins - 1: none is large.
-  auto cost = [&](int c) {
+  auto cost = [&](int c)
+  {
     double worstSmall = 0, large = 0;
     for (const auto& h : hist)
     {
@@ -123,14 +126,25 @@ double ChooseThreshold(const std::vector<std::vector<double>>& hist, int N)
 
 const char* RankStats::PhaseName(int p)
 {
-  static const char* names[] = { "sc_processing", "exchange_lc", "lc_processing", "exchange_pc",
-    "compositing", "collect", "other", "total" };
+  static const char* names[] = { "sc_processing",
+    "exchange_lc",
+    "lc_processing",
+    "exchange_pc",
+    "compositing",
+    "collect",
+    "other",
+    "total" };
   return p >= 0 && p < PhaseCount ? names[p] : "?";
 }
 
-bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-  const SamplerOptions& options, const DistributedOptions& dopt, Communicator& comm,
-  const ParallelFor& pfor, DistributedResult& R)
+bool RenderDistributed(const TetMesh& mesh,
+  const View& view,
+  const TransferFunction& tf,
+  const SamplerOptions& options,
+  const DistributedOptions& dopt,
+  Communicator& comm,
+  const ParallelFor& pfor,
+  DistributedResult& R)
 {
   const double tStart = Now();
   TimedComm tc(comm);
@@ -143,7 +157,8 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   RankStats st;
   bool failed = false;
   std::string error;
-  auto fail = [&](const std::string& msg) {
+  auto fail = [&](const std::string& msg)
+  {
     if (!failed)
     {
       failed = true;
@@ -172,7 +187,9 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   std::vector<double> est(nvis);
   for (size_t i = 0; i < nvis; ++i)
   {
-    est[i] = depth.Count > 0 ? static_cast<double>(sc.EstimatedSamples(static_cast<int64_t>(i), depth)) : 0;
+    est[i] = depth.Count > 0
+      ? static_cast<double>(sc.EstimatedSamples(static_cast<int64_t>(i), depth))
+      : 0;
   }
   double threshold = Inf;
   if (dopt.Mode == Mode::Hybrid)
@@ -245,7 +262,8 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
     {
       // Large cells: their samples move to the owners. Estimated per block from coarse rays
       // (a bounding box times the depth range would overstate the silhouette's share).
-      sc.AddBlockSamples(mesh, view, depth, static_cast<int64_t>(i), B, 8, options.ChunkDepth, cost);
+      sc.AddBlockSamples(
+        mesh, view, depth, static_cast<int64_t>(i), B, 8, options.ChunkDepth, cost);
       continue;
     }
     // Small cells: their partials move (about one per covered pixel).
@@ -458,7 +476,8 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   own.Mask.assign(on, 0);
   if (on)
   {
-    auto local = [&](uint32_t p) {
+    auto local = [&](uint32_t p)
+    {
       return static_cast<size_t>(static_cast<int>(p / W) - ob.Y0) * ow +
         (static_cast<int>(p % W) - ob.X0);
     };
@@ -508,7 +527,8 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
         }
         const size_t l = static_cast<size_t>(y - ob.Y0) * ow + (x - ob.X0);
         own.Mask[l] = 1;
-        overlaps += CompositePixel(list.data() + offs[l], list.data() + offs[l + 1], &own.RGBA[4 * l]);
+        overlaps +=
+          CompositePixel(list.data() + offs[l], list.data() + offs[l + 1], &own.RGBA[4 * l]);
       }
     }
     if (overlaps)
@@ -581,7 +601,8 @@ bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunc
   }
   R.LoadImbalance = busySum > 0 ? busyMax / (busySum / allst.size()) : 1.0;
   R.Ok = flag == 0.0;
-  R.Error = failed ? error : (R.Ok ? std::string() : std::string("the frame failed on another rank"));
+  R.Error =
+    failed ? error : (R.Ok ? std::string() : std::string("the frame failed on another rank"));
   return R.Ok;
 }
 
@@ -608,7 +629,8 @@ std::string DistributedTable(const DistributedResult& r)
     }
     o << "\n";
   }
-  auto row = [&](const char* name, double RankStats::*m, const char* fmt) {
+  auto row = [&](const char* name, double RankStats::*m, const char* fmt)
+  {
     std::snprintf(buf, sizeof(buf), "%-18s", name);
     o << buf;
     for (const auto& s : r.PerRank)
@@ -628,8 +650,8 @@ std::string DistributedTable(const DistributedResult& r)
   row("partials sent", &RankStats::PartialsSent, " %10.0f");
   row("partials recv", &RankStats::PartialsReceived, " %10.0f");
   row("bytes sent", &RankStats::BytesSent, " %10.0f");
-  std::snprintf(buf, sizeof(buf), "load imbalance (slowest busy / average busy): %.3f\n",
-    r.LoadImbalance);
+  std::snprintf(
+    buf, sizeof(buf), "load imbalance (slowest busy / average busy): %.3f\n", r.LoadImbalance);
   o << buf;
   if (std::isinf(r.Threshold))
   {
@@ -652,10 +674,11 @@ std::string DistributedJSONMembers(const DistributedResult& r, Mode mode)
   {
     bytes += s.BytesSent;
   }
-  o << "\"mode\": \"" << (mode == Mode::Hybrid ? "hybrid" : "object-order") << "\",\n  \"ranks\": "
-    << r.PerRank.size();
+  o << "\"mode\": \"" << (mode == Mode::Hybrid ? "hybrid" : "object-order")
+    << "\",\n  \"ranks\": " << r.PerRank.size();
   std::snprintf(buf, sizeof(buf), "%.6g", r.LoadImbalance);
-  o << ",\n  \"load_imbalance\": " << buf << ",\n  \"bytes_sent\": " << static_cast<long long>(bytes);
+  o << ",\n  \"load_imbalance\": " << buf
+    << ",\n  \"bytes_sent\": " << static_cast<long long>(bytes);
   if (std::isinf(r.Threshold))
   {
     o << ",\n  \"threshold\": null";
@@ -675,10 +698,12 @@ std::string DistributedJSONMembers(const DistributedResult& r, Mode mode)
       o << (p ? ", " : "") << "\"" << RankStats::PhaseName(p) << "\": " << buf;
     }
     std::snprintf(buf, sizeof(buf), "%.6g", s.Busy);
-    o << "}, \"busy_seconds\": " << buf << ", \"cells\": {\"total\": "
-      << static_cast<long long>(s.CellsTotal) << ", \"small\": " << static_cast<long long>(s.CellsSmall)
-      << ", \"large\": " << static_cast<long long>(s.CellsLarge) << ", \"culled\": "
-      << static_cast<long long>(s.CellsCulled) << "}, \"samples\": " << static_cast<long long>(s.Samples)
+    o << "}, \"busy_seconds\": " << buf
+      << ", \"cells\": {\"total\": " << static_cast<long long>(s.CellsTotal)
+      << ", \"small\": " << static_cast<long long>(s.CellsSmall)
+      << ", \"large\": " << static_cast<long long>(s.CellsLarge)
+      << ", \"culled\": " << static_cast<long long>(s.CellsCulled)
+      << "}, \"samples\": " << static_cast<long long>(s.Samples)
       << ", \"segments\": " << static_cast<long long>(s.Segments)
       << ", \"partials_made\": " << static_cast<long long>(s.PartialsMade)
       << ", \"partials_sent\": " << static_cast<long long>(s.PartialsSent)

@@ -76,18 +76,23 @@ struct DistributedResult
   bool Ok = false;
   std::string Error;
   int Width = 0, Height = 0;
-  std::vector<float> RGBA; ///< the whole image, on the collecting rank(s)
-  TileImage Own;           ///< this rank's tiles
+  std::vector<float> RGBA;        ///< the whole image, on the collecting rank(s)
+  TileImage Own;                  ///< this rank's tiles
   std::vector<RankStats> PerRank; ///< every rank's statistics (on every rank)
-  double LoadImbalance = 1; ///< slowest busy time / average busy time
-  double Threshold = 0;     ///< threshold used (infinity: none)
+  double LoadImbalance = 1;       ///< slowest busy time / average busy time
+  double Threshold = 0;           ///< threshold used (infinity: none)
   DepthSampling Depth;
-  AssessStats Cells;        ///< this rank's
+  AssessStats Cells; ///< this rank's
 };
 
-bool RenderDistributed(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-  const SamplerOptions& options, const DistributedOptions& dopt, Communicator& comm,
-  const ParallelFor& pfor, DistributedResult& result);
+bool RenderDistributed(const TetMesh& mesh,
+  const View& view,
+  const TransferFunction& tf,
+  const SamplerOptions& options,
+  const DistributedOptions& dopt,
+  Communicator& comm,
+  const ParallelFor& pfor,
+  DistributedResult& result);
 
 /// Text table of the per-rank statistics in the shape of the paper's Table 3.
 std::string DistributedTable(const DistributedResult& r);

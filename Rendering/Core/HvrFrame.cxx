@@ -9,8 +9,7 @@ namespace
 {
 double Now()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-    .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 } // namespace
 
@@ -28,8 +27,12 @@ DepthSampling MakeDepthSampling(double zmin, double zmax, int samplesPerRay)
   return ds;
 }
 
-bool RenderFrame(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-  const SamplerOptions& options, const ParallelFor& pfor, FrameResult& result)
+bool RenderFrame(const TetMesh& mesh,
+  const View& view,
+  const TransferFunction& tf,
+  const SamplerOptions& options,
+  const ParallelFor& pfor,
+  FrameResult& result)
 {
   FrameStats& st = result.Stats;
   st = FrameStats();

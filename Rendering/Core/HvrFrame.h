@@ -30,8 +30,12 @@ struct FrameResult
 };
 
 /// Renders the mesh on this process alone. Returns false if the view is invalid.
-bool RenderFrame(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-  const SamplerOptions& options, const ParallelFor& pfor, FrameResult& result);
+bool RenderFrame(const TetMesh& mesh,
+  const View& view,
+  const TransferFunction& tf,
+  const SamplerOptions& options,
+  const ParallelFor& pfor,
+  FrameResult& result);
 
 /// The sampling a frame uses for the visible depth range [zmin, zmax] (empty if zmin > zmax).
 DepthSampling MakeDepthSampling(double zmin, double zmax, int samplesPerRay);

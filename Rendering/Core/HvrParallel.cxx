@@ -9,7 +9,8 @@ namespace hvr
 {
 ParallelFor SequentialFor()
 {
-  return [](int64_t n, int64_t, const RangeFunction& f) {
+  return [](int64_t n, int64_t, const RangeFunction& f)
+  {
     if (n > 0)
     {
       f(0, n);
@@ -23,14 +24,16 @@ ParallelFor ThreadFor(int threads)
   {
     return SequentialFor();
   }
-  return [threads](int64_t n, int64_t grain, const RangeFunction& f) {
+  return [threads](int64_t n, int64_t grain, const RangeFunction& f)
+  {
     if (n <= 0)
     {
       return;
     }
     grain = std::max<int64_t>(1, grain);
     std::atomic<int64_t> next(0);
-    auto work = [&]() {
+    auto work = [&]()
+    {
       for (;;)
       {
         const int64_t b = next.fetch_add(grain);

@@ -163,7 +163,10 @@ int Sign(const Expansion& e)
 }
 
 // Exact (p*q - r*s) for expansions.
-void CrossTerm(const Expansion& p, const Expansion& q, const Expansion& r, const Expansion& s,
+void CrossTerm(const Expansion& p,
+  const Expansion& q,
+  const Expansion& r,
+  const Expansion& s,
   Expansion& out)
 {
   Multiply(p, q, out);
@@ -244,8 +247,7 @@ int Orient3D(const double a[3], const double b[3], const double c[3], const doub
   const double cdxady = cdx * ady, adxcdy = adx * cdy;
   const double adxbdy = adx * bdy, bdxady = bdx * ady;
 
-  const double det =
-    adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
   const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);

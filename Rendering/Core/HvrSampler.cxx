@@ -89,8 +89,9 @@ struct TetSetup
     double r = 0;
     for (int i = 0; i < 4; ++i)
     {
-      r = std::max(r, std::max(std::fabs(this->V[i][0]),
-                        std::max(std::fabs(this->V[i][1]), std::fabs(this->V[i][2]))));
+      r = std::max(r,
+        std::max(
+          std::fabs(this->V[i][0]), std::max(std::fabs(this->V[i][1]), std::fabs(this->V[i][2]))));
     }
     for (int f = 0; f < 4; ++f)
     {
@@ -102,8 +103,8 @@ struct TetSetup
       Sub(c, a, v);
       Cross(u, v, this->N[f]);
       this->D[f] = Dot(this->N[f], a);
-      const double m = Norm1(u) * Norm1(v) * 4.0 * r + Norm1(this->N[f]) * 2.0 * r +
-        std::fabs(this->D[f]);
+      const double m =
+        Norm1(u) * Norm1(v) * 4.0 * r + Norm1(this->N[f]) * 2.0 * r + std::fabs(this->D[f]);
       this->Delta[f] = 1e-12 * m + 1e-300;
     }
     if (mesh.CellScalars)
@@ -144,8 +145,8 @@ struct TetSetup
   {
     for (int f = 0; f < 4; ++f)
     {
-      if (Orient3DPerturbed(this->V[FaceVerts[f][0]], this->V[FaceVerts[f][1]],
-            this->V[FaceVerts[f][2]], p) <= 0)
+      if (Orient3DPerturbed(
+            this->V[FaceVerts[f][0]], this->V[FaceVerts[f][1]], this->V[FaceVerts[f][2]], p) <= 0)
       {
         return false;
       }
@@ -165,9 +166,9 @@ struct Segment
 struct PixelState
 {
   Partial Open;
-  float Alpha;   // opacity of the closed partials in front (this process only)
-  float Length;  // world length one sample stands for
-  int32_t KMax;  // last sample before opaque geometry
+  float Alpha;  // opacity of the closed partials in front (this process only)
+  float Length; // world length one sample stands for
+  int32_t KMax; // last sample before opaque geometry
   bool HasOpen;
   bool Done;
 };
@@ -187,8 +188,8 @@ struct Scratch
   SampleStats Stats;
   int64_t Bytes() const
   {
-    return static_cast<int64_t>((this->Segments.capacity() + this->Sorted.capacity()) *
-             sizeof(Segment) +
+    return static_cast<int64_t>(
+      (this->Segments.capacity() + this->Sorted.capacity()) * sizeof(Segment) +
       this->Count.capacity() * sizeof(int32_t) + this->Pixels.capacity() * sizeof(PixelState));
   }
 };
@@ -279,7 +280,12 @@ struct BrickContext
 };
 
 // Rasterizes one cell into ray segments of the brick.
-void RasterizeCell(const BrickContext& ctx, const TetSetup& t, int x0, int y0, int x1, int y1,
+void RasterizeCell(const BrickContext& ctx,
+  const TetSetup& t,
+  int x0,
+  int y0,
+  int x1,
+  int y1,
   Scratch& scratch)
 {
   const View& view = *ctx.V;
@@ -290,8 +296,7 @@ void RasterizeCell(const BrickContext& ctx, const TetSetup& t, int x0, int y0, i
     const double b = view.RayB(py);
     for (int px = x0; px <= x1; ++px)
     {
-      const uint32_t local =
-        static_cast<uint32_t>((py - ctx.TY0) * ctx.TW + (px - ctx.TX0));
+      const uint32_t local = static_cast<uint32_t>((py - ctx.TY0) * ctx.TW + (px - ctx.TX0));
       const PixelState& ps = scratch.Pixels[local];
       if (ps.Done)
       {
@@ -359,7 +364,8 @@ void RasterizeCell(const BrickContext& ctx, const TetSetup& t, int x0, int y0, i
         ksLo = FirstAtOrAfter(ds, zsLo, kpLo, kpHi);
         ksHi = LastAtOrBefore(ds, zsHi, kpLo, kpHi);
       }
-      auto exact = [&](int64_t k) {
+      auto exact = [&](int64_t k)
+      {
         ++scratch.Stats.ExactTests;
         const double z = ds.Depth(k);
         const double p[3] = { ortho ? a : a * z, ortho ? b : b * z, z };
@@ -416,15 +422,22 @@ void RasterizeCell(const BrickContext& ctx, const TetSetup& t, int x0, int y0, i
         s0 = t.SC + g * ds.Depth(first);
         slope = g * ds.Step;
       }
-      scratch.Segments.push_back({ local, static_cast<int32_t>(first),
-        static_cast<int32_t>(last), static_cast<float>(s0), static_cast<float>(slope) });
+      scratch.Segments.push_back({ local,
+        static_cast<int32_t>(first),
+        static_cast<int32_t>(last),
+        static_cast<float>(s0),
+        static_cast<float>(slope) });
     }
   }
 }
 } // namespace
 
-void Sampler::Assess(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-  const Rect& region, const ParallelFor& pfor, AssessStats& stats)
+void Sampler::Assess(const TetMesh& mesh,
+  const View& view,
+  const TransferFunction& tf,
+  const Rect& region,
+  const ParallelFor& pfor,
+  AssessStats& stats)
 {
   stats = AssessStats();
   stats.Total = mesh.NumberOfTets;
@@ -453,12 +466,15 @@ void Sampler::Assess(const TetMesh& mesh, const View& view, const TransferFuncti
   // Points to view space.
   this->ViewPoints.resize(3 * static_cast<size_t>(mesh.NumberOfPoints));
   double* vp = this->ViewPoints.data();
-  pfor(mesh.NumberOfPoints, 4096, [&](int64_t b, int64_t e) {
-    for (int64_t i = b; i < e; ++i)
+  pfor(mesh.NumberOfPoints,
+    4096,
+    [&](int64_t b, int64_t e)
     {
-      view.ToView(mesh.Points + 3 * i, vp + 3 * i);
-    }
-  });
+      for (int64_t i = b; i < e; ++i)
+      {
+        view.ToView(mesh.Points + 3 * i, vp + 3 * i);
+      }
+    });
 
   const int64_t block = 8192;
   const int64_t nblocks = (mesh.NumberOfTets + block - 1) / block;
@@ -468,149 +484,154 @@ void Sampler::Assess(const TetMesh& mesh, const View& view, const TransferFuncti
   const double sx = view.ScaleXValue(), sy = view.ScaleYValue();
   const double nearZ = view.NearDepth(), farZ = view.FarDepth();
 
-  pfor(nblocks, 1, [&](int64_t bb, int64_t be) {
-    for (int64_t blk = bb; blk < be; ++blk)
+  pfor(nblocks,
+    1,
+    [&](int64_t bb, int64_t be)
     {
-      auto& recs = blockRecords[blk];
-      AssessStats& st = blockStats[blk];
-      const int64_t cb = blk * block, ce = std::min(mesh.NumberOfTets, cb + block);
-      for (int64_t c = cb; c < ce; ++c)
+      for (int64_t blk = bb; blk < be; ++blk)
       {
-        const int64_t* ids = mesh.Tets + 4 * c;
-        bool bad = false;
-        for (int i = 0; i < 4; ++i)
+        auto& recs = blockRecords[blk];
+        AssessStats& st = blockStats[blk];
+        const int64_t cb = blk * block, ce = std::min(mesh.NumberOfTets, cb + block);
+        for (int64_t c = cb; c < ce; ++c)
         {
-          bad = bad || ids[i] < 0 || ids[i] >= mesh.NumberOfPoints;
-        }
-        if (bad)
-        {
-          ++st.Invalid;
-          ++st.BadIds;
-          continue;
-        }
-        const double* v[4];
-        bool finite = true;
-        double smin = Inf, smax = -Inf;
-        for (int i = 0; i < 4; ++i)
-        {
-          v[i] = vp + 3 * ids[i];
-          finite = finite && std::isfinite(v[i][0]) && std::isfinite(v[i][1]) &&
-            std::isfinite(v[i][2]);
-          if (!mesh.CellScalars)
-          {
-            const double s = mesh.Scalars[ids[i]];
-            finite = finite && std::isfinite(s);
-            smin = std::min(smin, s);
-            smax = std::max(smax, s);
-          }
-        }
-        if (mesh.CellScalars)
-        {
-          smin = smax = mesh.Scalars[c];
-          finite = finite && std::isfinite(smin);
-        }
-        if (!finite)
-        {
-          ++st.Invalid;
-          ++st.NonFinite;
-          continue;
-        }
-        if (Orient3D(v[0], v[1], v[2], v[3]) == 0)
-        {
-          ++st.Invalid;
-          ++st.Degenerate;
-          continue;
-        }
-        // Frustum: all vertices beyond one plane.
-        int outMask = 0x3f;
-        double zlo = Inf, zhi = -Inf;
-        for (int i = 0; i < 4; ++i)
-        {
-          const double x = v[i][0], y = v[i][1], z = v[i][2];
-          const double ex = ortho ? sx : sx * z, ey = ortho ? sy : sy * z;
-          int m = 0;
-          m |= (x < -ex) ? 1 : 0;
-          m |= (x > ex) ? 2 : 0;
-          m |= (y < -ey) ? 4 : 0;
-          m |= (y > ey) ? 8 : 0;
-          m |= (z < nearZ) ? 16 : 0;
-          m |= (z > farZ) ? 32 : 0;
-          outMask &= m;
-          zlo = std::min(zlo, z);
-          zhi = std::max(zhi, z);
-        }
-        if (outMask)
-        {
-          ++st.CulledFrustum;
-          continue;
-        }
-        // Screen bounds of the part in front of the near plane.
-        double bx0 = Inf, bx1 = -Inf, by0 = Inf, by1 = -Inf;
-        auto addPoint = [&](const double p[3]) {
-          const double X = view.ScreenX(p), Y = view.ScreenY(p);
-          bx0 = std::min(bx0, X);
-          bx1 = std::max(bx1, X);
-          by0 = std::min(by0, Y);
-          by1 = std::max(by1, Y);
-        };
-        for (int i = 0; i < 4; ++i)
-        {
-          if (ortho || v[i][2] >= nearZ)
-          {
-            addPoint(v[i]);
-          }
-        }
-        if (!ortho)
-        {
+          const int64_t* ids = mesh.Tets + 4 * c;
+          bool bad = false;
           for (int i = 0; i < 4; ++i)
           {
-            for (int j = i + 1; j < 4; ++j)
+            bad = bad || ids[i] < 0 || ids[i] >= mesh.NumberOfPoints;
+          }
+          if (bad)
+          {
+            ++st.Invalid;
+            ++st.BadIds;
+            continue;
+          }
+          const double* v[4];
+          bool finite = true;
+          double smin = Inf, smax = -Inf;
+          for (int i = 0; i < 4; ++i)
+          {
+            v[i] = vp + 3 * ids[i];
+            finite =
+              finite && std::isfinite(v[i][0]) && std::isfinite(v[i][1]) && std::isfinite(v[i][2]);
+            if (!mesh.CellScalars)
             {
-              const double zi = v[i][2] - nearZ, zj = v[j][2] - nearZ;
-              if ((zi < 0) != (zj < 0))
+              const double s = mesh.Scalars[ids[i]];
+              finite = finite && std::isfinite(s);
+              smin = std::min(smin, s);
+              smax = std::max(smax, s);
+            }
+          }
+          if (mesh.CellScalars)
+          {
+            smin = smax = mesh.Scalars[c];
+            finite = finite && std::isfinite(smin);
+          }
+          if (!finite)
+          {
+            ++st.Invalid;
+            ++st.NonFinite;
+            continue;
+          }
+          if (Orient3D(v[0], v[1], v[2], v[3]) == 0)
+          {
+            ++st.Invalid;
+            ++st.Degenerate;
+            continue;
+          }
+          // Frustum: all vertices beyond one plane.
+          int outMask = 0x3f;
+          double zlo = Inf, zhi = -Inf;
+          for (int i = 0; i < 4; ++i)
+          {
+            const double x = v[i][0], y = v[i][1], z = v[i][2];
+            const double ex = ortho ? sx : sx * z, ey = ortho ? sy : sy * z;
+            int m = 0;
+            m |= (x < -ex) ? 1 : 0;
+            m |= (x > ex) ? 2 : 0;
+            m |= (y < -ey) ? 4 : 0;
+            m |= (y > ey) ? 8 : 0;
+            m |= (z < nearZ) ? 16 : 0;
+            m |= (z > farZ) ? 32 : 0;
+            outMask &= m;
+            zlo = std::min(zlo, z);
+            zhi = std::max(zhi, z);
+          }
+          if (outMask)
+          {
+            ++st.CulledFrustum;
+            continue;
+          }
+          // Screen bounds of the part in front of the near plane.
+          double bx0 = Inf, bx1 = -Inf, by0 = Inf, by1 = -Inf;
+          auto addPoint = [&](const double p[3])
+          {
+            const double X = view.ScreenX(p), Y = view.ScreenY(p);
+            bx0 = std::min(bx0, X);
+            bx1 = std::max(bx1, X);
+            by0 = std::min(by0, Y);
+            by1 = std::max(by1, Y);
+          };
+          for (int i = 0; i < 4; ++i)
+          {
+            if (ortho || v[i][2] >= nearZ)
+            {
+              addPoint(v[i]);
+            }
+          }
+          if (!ortho)
+          {
+            for (int i = 0; i < 4; ++i)
+            {
+              for (int j = i + 1; j < 4; ++j)
               {
-                const double w = zi / (zi - zj);
-                const double p[3] = { v[i][0] + w * (v[j][0] - v[i][0]),
-                  v[i][1] + w * (v[j][1] - v[i][1]), nearZ };
-                addPoint(p);
+                const double zi = v[i][2] - nearZ, zj = v[j][2] - nearZ;
+                if ((zi < 0) != (zj < 0))
+                {
+                  const double w = zi / (zi - zj);
+                  const double p[3] = {
+                    v[i][0] + w * (v[j][0] - v[i][0]), v[i][1] + w * (v[j][1] - v[i][1]), nearZ
+                  };
+                  addPoint(p);
+                }
               }
             }
           }
+          // Pixels whose centre (i + 0.5) may be covered, with a one-pixel safety margin
+          // (the exact test decides at the border).
+          const double fx0 = std::floor(bx0 - 0.5) - 1, fx1 = std::ceil(bx1 - 0.5) + 1;
+          const double fy0 = std::floor(by0 - 0.5) - 1, fy1 = std::ceil(by1 - 0.5) + 1;
+          const int X0 = static_cast<int>(std::max<double>(fx0, reg.X0));
+          const int X1 = static_cast<int>(std::min<double>(fx1, reg.X1 - 1));
+          const int Y0 = static_cast<int>(std::max<double>(fy0, reg.Y0));
+          const int Y1 = static_cast<int>(std::min<double>(fy1, reg.Y1 - 1));
+          if (!(X0 <= X1 && Y0 <= Y1))
+          {
+            ++st.CulledFrustum;
+            continue;
+          }
+          if (!tf.AnyVisible(smin, smax))
+          {
+            ++st.CulledOpacity;
+            continue;
+          }
+          zlo = std::max(zlo, nearZ);
+          zhi = std::min(zhi, farZ);
+          // Round outwards so that the float bounds still contain every sample of the cell.
+          float flo = static_cast<float>(zlo), fhi = static_cast<float>(zhi);
+          if (static_cast<double>(flo) > zlo)
+          {
+            flo = std::nextafter(flo, -std::numeric_limits<float>::infinity());
+          }
+          if (static_cast<double>(fhi) < zhi)
+          {
+            fhi = std::nextafter(fhi, std::numeric_limits<float>::infinity());
+          }
+          recs.push_back({ c, flo, fhi, X0, Y0, X1, Y1 });
         }
-        // Pixels whose centre (i + 0.5) may be covered, with a one-pixel safety margin
-        // (the exact test decides at the border).
-        const double fx0 = std::floor(bx0 - 0.5) - 1, fx1 = std::ceil(bx1 - 0.5) + 1;
-        const double fy0 = std::floor(by0 - 0.5) - 1, fy1 = std::ceil(by1 - 0.5) + 1;
-        const int X0 = static_cast<int>(std::max<double>(fx0, reg.X0));
-        const int X1 = static_cast<int>(std::min<double>(fx1, reg.X1 - 1));
-        const int Y0 = static_cast<int>(std::max<double>(fy0, reg.Y0));
-        const int Y1 = static_cast<int>(std::min<double>(fy1, reg.Y1 - 1));
-        if (!(X0 <= X1 && Y0 <= Y1))
-        {
-          ++st.CulledFrustum;
-          continue;
-        }
-        if (!tf.AnyVisible(smin, smax))
-        {
-          ++st.CulledOpacity;
-          continue;
-        }
-        zlo = std::max(zlo, nearZ);
-        zhi = std::min(zhi, farZ);
-        // Round outwards so that the float bounds still contain every sample of the cell.
-        float flo = static_cast<float>(zlo), fhi = static_cast<float>(zhi);
-        if (static_cast<double>(flo) > zlo)
-        {
-          flo = std::nextafter(flo, -std::numeric_limits<float>::infinity());
-        }
-        if (static_cast<double>(fhi) < zhi)
-        {
-          fhi = std::nextafter(fhi, std::numeric_limits<float>::infinity());
-        }
-        recs.push_back({ c, flo, fhi, X0, Y0, X1, Y1 });
       }
-    }
-  });
+    });
 
   size_t total = 0;
   for (int64_t b = 0; b < nblocks; ++b)
@@ -660,8 +681,14 @@ int64_t Sampler::EstimatedSamples(int64_t i, const DepthSampling& depth) const
 // Cost of testing one pixel of a cell's bounding box against its faces, in samples.
 constexpr double PixelTestCost = 4.0;
 
-void Sampler::AddBlockSamples(const TetMesh& mesh, const View& view, const DepthSampling& depth,
-  int64_t i, int block, int stride, int chunkDepth, std::vector<double>& cost) const
+void Sampler::AddBlockSamples(const TetMesh& mesh,
+  const View& view,
+  const DepthSampling& depth,
+  int64_t i,
+  int block,
+  int stride,
+  int chunkDepth,
+  std::vector<double>& cost) const
 {
   const CellRecord& r = this->Records[i];
   TetSetup t;
@@ -720,9 +747,14 @@ void Sampler::AddBlockSamples(const TetMesh& mesh, const View& view, const Depth
   }
 }
 
-void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-  const DepthSampling& depth, const SamplerOptions& options, const ParallelFor& pfor,
-  PartialImage& out, SampleStats& stats)
+void Sampler::Sample(const TetMesh& mesh,
+  const View& view,
+  const TransferFunction& tf,
+  const DepthSampling& depth,
+  const SamplerOptions& options,
+  const ParallelFor& pfor,
+  PartialImage& out,
+  SampleStats& stats)
 {
   stats = SampleStats();
   out.Clear(view.Width(), view.Height());
@@ -756,7 +788,8 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
   {
     cellMask = nullptr; // a mask for another frame: ignore rather than read out of bounds
   }
-  auto rangeOf = [&](const CellRecord& r, Range& g) {
+  auto rangeOf = [&](const CellRecord& r, Range& g)
+  {
     if (cellMask && !(*cellMask)[&r - this->Records.data()])
     {
       return false;
@@ -775,35 +808,37 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
     g.ty1 = (r.Y1 - reg.Y0) / T;
     return true;
   };
-  auto binIndex = [&](int tx, int ty, int64_t c) {
-    return (static_cast<int64_t>(ty) * tilesX + tx) * chunks + c;
-  };
+  auto binIndex = [&](int tx, int ty, int64_t c)
+  { return (static_cast<int64_t>(ty) * tilesX + tx) * chunks + c; };
   // Calls visit(bin, cell) for every bin a cell falls in, in parallel over cells.
-  auto forEachBin = [&](const std::function<void(int64_t, int64_t)>& visit) {
-    pfor(nrec, 4096, [&](int64_t b, int64_t e) {
-      for (int64_t i = b; i < e; ++i)
+  auto forEachBin = [&](const std::function<void(int64_t, int64_t)>& visit)
+  {
+    pfor(nrec,
+      4096,
+      [&](int64_t b, int64_t e)
       {
-        Range g;
-        if (!rangeOf(this->Records[i], g))
+        for (int64_t i = b; i < e; ++i)
         {
-          continue;
-        }
-        for (int ty = g.ty0; ty <= g.ty1; ++ty)
-        {
-          for (int tx = g.tx0; tx <= g.tx1; ++tx)
+          Range g;
+          if (!rangeOf(this->Records[i], g))
           {
-            for (int64_t c = g.c0; c <= g.c1; ++c)
+            continue;
+          }
+          for (int ty = g.ty0; ty <= g.ty1; ++ty)
+          {
+            for (int tx = g.tx0; tx <= g.tx1; ++tx)
             {
-              visit(binIndex(tx, ty, c), i);
+              for (int64_t c = g.c0; c <= g.c1; ++c)
+              {
+                visit(binIndex(tx, ty, c), i);
+              }
             }
           }
         }
-      }
-    });
+      });
   };
-  forEachBin([&](int64_t bin, int64_t) {
-    counts[bin + 1].fetch_add(1, std::memory_order_relaxed);
-  });
+  forEachBin(
+    [&](int64_t bin, int64_t) { counts[bin + 1].fetch_add(1, std::memory_order_relaxed); });
   std::vector<int64_t> offsets(nbins + 1, 0);
   for (int64_t i = 0; i < nbins; ++i)
   {
@@ -811,9 +846,8 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
     counts[i].store(offsets[i], std::memory_order_relaxed);
   }
   std::vector<uint32_t> entries(static_cast<size_t>(offsets[nbins]));
-  forEachBin([&](int64_t bin, int64_t cell) {
-    entries[counts[bin].fetch_add(1)] = static_cast<uint32_t>(cell);
-  });
+  forEachBin([&](int64_t bin, int64_t cell)
+    { entries[counts[bin].fetch_add(1)] = static_cast<uint32_t>(cell); });
 
   // --- Sampling and partial compositing, parallel over tiles.
   const int64_t ntiles = static_cast<int64_t>(tilesX) * tilesY;
@@ -833,190 +867,198 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
   const float termination = options.TerminationOpacity;
   const double* viewPts = this->ViewPoints.data();
 
-  pfor(ntiles, 1, [&](int64_t tb, int64_t te) {
-    Scratch* scratch = pool.Get();
-    for (int64_t tile = tb; tile < te; ++tile)
+  pfor(ntiles,
+    1,
+    [&](int64_t tb, int64_t te)
     {
-      const int tx = static_cast<int>(tile % tilesX), ty = static_cast<int>(tile / tilesX);
-      if (tileMask)
+      Scratch* scratch = pool.Get();
+      for (int64_t tile = tb; tile < te; ++tile)
       {
-        // The mask is over the image's blocks; this tile is block (bx, by).
-        const int bx = (reg.X0 + tx * T) / T, by = (reg.Y0 + ty * T) / T;
-        const size_t b = static_cast<size_t>(by) * blocksX + bx;
-        if (b >= tileMask->size() || !(*tileMask)[b])
+        const int tx = static_cast<int>(tile % tilesX), ty = static_cast<int>(tile / tilesX);
+        if (tileMask)
         {
-          continue;
-        }
-      }
-      const int64_t firstBin = binIndex(tx, ty, 0);
-      if (offsets[firstBin] == offsets[firstBin + chunks])
-      {
-        continue; // no cell touches this tile
-      }
-      BrickContext ctx;
-      ctx.Mesh = &mesh;
-      ctx.V = &view;
-      ctx.DS = &depth;
-      ctx.ViewPts = viewPts;
-      ctx.TX0 = reg.X0 + tx * T;
-      ctx.TY0 = reg.Y0 + ty * T;
-      ctx.TW = std::min(T, reg.X1 - ctx.TX0);
-      ctx.TH = std::min(T, reg.Y1 - ctx.TY0);
-      const int npix = ctx.TW * ctx.TH;
-      scratch->Pixels.resize(npix);
-      scratch->Count.resize(npix + 1);
-      int doneCount = 0;
-      for (int j = 0; j < ctx.TH; ++j)
-      {
-        for (int i = 0; i < ctx.TW; ++i)
-        {
-          PixelState& ps = scratch->Pixels[j * ctx.TW + i];
-          const int px = ctx.TX0 + i, py = ctx.TY0 + j;
-          ps.Open = Partial();
-          ps.HasOpen = false;
-          ps.Alpha = 0.f;
-          ps.Done = false;
-          ps.Length = static_cast<float>(view.LengthPerDepth(px, py) * depth.Step);
-          ps.KMax = depth.Count - 1;
-          if (options.DepthLimit)
-          {
-            const float lim = options.DepthLimit[static_cast<size_t>(py) * view.Width() + px];
-            ps.KMax = static_cast<int32_t>(depth.LastAtOrBefore(lim));
-            if (ps.KMax < 0)
-            {
-              ps.Done = true;
-              ++doneCount;
-            }
-          }
-        }
-      }
-      auto& outList = tileOut[tile];
-      auto closeOpen = [&](PixelState& ps, uint32_t local) {
-        if (ps.HasOpen)
-        {
-          if (ps.Open.A > 0.f)
-          {
-            const uint32_t gp = static_cast<uint32_t>(
-              (ctx.TY0 + local / ctx.TW) * view.Width() + ctx.TX0 + local % ctx.TW);
-            outList.push_back({ gp, ps.Open });
-            ps.Alpha += (1.f - ps.Alpha) * ps.Open.A;
-          }
-          ps.HasOpen = false;
-        }
-      };
-      for (int64_t c = 0; c < chunks && doneCount < npix; ++c)
-      {
-        const int64_t bin = firstBin + c;
-        if (offsets[bin] == offsets[bin + 1])
-        {
-          continue;
-        }
-        ctx.C0 = c * K;
-        ctx.C1 = std::min<int64_t>(depth.Count - 1, ctx.C0 + K - 1);
-        scratch->Segments.clear();
-        for (int64_t e = offsets[bin]; e < offsets[bin + 1]; ++e)
-        {
-          const CellRecord& r = this->Records[entries[e]];
-          TetSetup setup;
-          if (!setup.Init(mesh, viewPts, r.Id))
+          // The mask is over the image's blocks; this tile is block (bx, by).
+          const int bx = (reg.X0 + tx * T) / T, by = (reg.Y0 + ty * T) / T;
+          const size_t b = static_cast<size_t>(by) * blocksX + bx;
+          if (b >= tileMask->size() || !(*tileMask)[b])
           {
             continue;
           }
-          const size_t before = scratch->Segments.size();
-          RasterizeCell(ctx, setup, std::max(r.X0, ctx.TX0), std::max(r.Y0, ctx.TY0),
-            std::min(r.X1, ctx.TX0 + ctx.TW - 1), std::min(r.Y1, ctx.TY0 + ctx.TH - 1),
-            *scratch);
-          if (scratch->Segments.size() > before)
-          {
-            cellTouched[entries[e]].store(1, std::memory_order_relaxed);
-          }
         }
-        auto& segs = scratch->Segments;
-        scratch->Stats.Segments += static_cast<int64_t>(segs.size());
-        // Order the segments by pixel (counting sort), then by depth within a pixel.
-        std::fill(scratch->Count.begin(), scratch->Count.end(), 0);
-        for (const Segment& s : segs)
+        const int64_t firstBin = binIndex(tx, ty, 0);
+        if (offsets[firstBin] == offsets[firstBin + chunks])
         {
-          ++scratch->Count[s.Pixel + 1];
+          continue; // no cell touches this tile
         }
-        for (int p = 0; p < npix; ++p)
+        BrickContext ctx;
+        ctx.Mesh = &mesh;
+        ctx.V = &view;
+        ctx.DS = &depth;
+        ctx.ViewPts = viewPts;
+        ctx.TX0 = reg.X0 + tx * T;
+        ctx.TY0 = reg.Y0 + ty * T;
+        ctx.TW = std::min(T, reg.X1 - ctx.TX0);
+        ctx.TH = std::min(T, reg.Y1 - ctx.TY0);
+        const int npix = ctx.TW * ctx.TH;
+        scratch->Pixels.resize(npix);
+        scratch->Count.resize(npix + 1);
+        int doneCount = 0;
+        for (int j = 0; j < ctx.TH; ++j)
         {
-          scratch->Count[p + 1] += scratch->Count[p];
-        }
-        scratch->Sorted.resize(segs.size());
-        {
-          std::vector<int32_t>& cur = scratch->Count;
-          for (const Segment& s : segs)
+          for (int i = 0; i < ctx.TW; ++i)
           {
-            scratch->Sorted[cur[s.Pixel]++] = s;
-          }
-          // cur[p] now holds the end of pixel p's range; the start is cur[p-1].
-        }
-        for (int p = 0; p < npix; ++p)
-        {
-          const int32_t b = p == 0 ? 0 : scratch->Count[p - 1];
-          const int32_t e = scratch->Count[p];
-          if (b == e)
-          {
-            continue;
-          }
-          Segment* list = scratch->Sorted.data() + b;
-          const int32_t n = e - b;
-          for (int32_t i = 1; i < n; ++i)
-          {
-            const Segment s = list[i];
-            int32_t j = i - 1;
-            while (j >= 0 && list[j].First > s.First)
+            PixelState& ps = scratch->Pixels[j * ctx.TW + i];
+            const int px = ctx.TX0 + i, py = ctx.TY0 + j;
+            ps.Open = Partial();
+            ps.HasOpen = false;
+            ps.Alpha = 0.f;
+            ps.Done = false;
+            ps.Length = static_cast<float>(view.LengthPerDepth(px, py) * depth.Step);
+            ps.KMax = depth.Count - 1;
+            if (options.DepthLimit)
             {
-              list[j + 1] = list[j];
-              --j;
-            }
-            list[j + 1] = s;
-          }
-          PixelState& ps = scratch->Pixels[p];
-          if (ps.Done)
-          {
-            continue;
-          }
-          const float len = ps.Length;
-          for (int32_t i = 0; i < n && !ps.Done; ++i)
-          {
-            const Segment& s = list[i];
-            if (!(ps.HasOpen && s.First == ps.Open.Last + 1))
-            {
-              closeOpen(ps, static_cast<uint32_t>(p));
-              ps.Open = Partial();
-              ps.Open.First = s.First;
-              ps.HasOpen = true;
-            }
-            Partial& P = ps.Open;
-            for (int32_t k = s.First; k <= s.Last; ++k)
-            {
-              const float sv = s.Value + s.Slope * static_cast<float>(k - s.First);
-              float r, g, bb, tau;
-              tf.Lookup(sv, r, g, bb, tau);
-              const float alpha = 1.f - std::exp(-tau * len);
-              AddSample(P, r, g, bb, alpha);
-              P.Last = k;
-              ++scratch->Stats.Samples;
-              if (ps.Alpha + (1.f - ps.Alpha) * P.A >= termination)
+              const float lim = options.DepthLimit[static_cast<size_t>(py) * view.Width() + px];
+              ps.KMax = static_cast<int32_t>(depth.LastAtOrBefore(lim));
+              if (ps.KMax < 0)
               {
                 ps.Done = true;
                 ++doneCount;
-                ++scratch->Stats.TerminatedRays;
-                break;
               }
             }
           }
         }
+        auto& outList = tileOut[tile];
+        auto closeOpen = [&](PixelState& ps, uint32_t local)
+        {
+          if (ps.HasOpen)
+          {
+            if (ps.Open.A > 0.f)
+            {
+              const uint32_t gp = static_cast<uint32_t>(
+                (ctx.TY0 + local / ctx.TW) * view.Width() + ctx.TX0 + local % ctx.TW);
+              outList.push_back({ gp, ps.Open });
+              ps.Alpha += (1.f - ps.Alpha) * ps.Open.A;
+            }
+            ps.HasOpen = false;
+          }
+        };
+        for (int64_t c = 0; c < chunks && doneCount < npix; ++c)
+        {
+          const int64_t bin = firstBin + c;
+          if (offsets[bin] == offsets[bin + 1])
+          {
+            continue;
+          }
+          ctx.C0 = c * K;
+          ctx.C1 = std::min<int64_t>(depth.Count - 1, ctx.C0 + K - 1);
+          scratch->Segments.clear();
+          for (int64_t e = offsets[bin]; e < offsets[bin + 1]; ++e)
+          {
+            const CellRecord& r = this->Records[entries[e]];
+            TetSetup setup;
+            if (!setup.Init(mesh, viewPts, r.Id))
+            {
+              continue;
+            }
+            const size_t before = scratch->Segments.size();
+            RasterizeCell(ctx,
+              setup,
+              std::max(r.X0, ctx.TX0),
+              std::max(r.Y0, ctx.TY0),
+              std::min(r.X1, ctx.TX0 + ctx.TW - 1),
+              std::min(r.Y1, ctx.TY0 + ctx.TH - 1),
+              *scratch);
+            if (scratch->Segments.size() > before)
+            {
+              cellTouched[entries[e]].store(1, std::memory_order_relaxed);
+            }
+          }
+          auto& segs = scratch->Segments;
+          scratch->Stats.Segments += static_cast<int64_t>(segs.size());
+          // Order the segments by pixel (counting sort), then by depth within a pixel.
+          std::fill(scratch->Count.begin(), scratch->Count.end(), 0);
+          for (const Segment& s : segs)
+          {
+            ++scratch->Count[s.Pixel + 1];
+          }
+          for (int p = 0; p < npix; ++p)
+          {
+            scratch->Count[p + 1] += scratch->Count[p];
+          }
+          scratch->Sorted.resize(segs.size());
+          {
+            std::vector<int32_t>& cur = scratch->Count;
+            for (const Segment& s : segs)
+            {
+              scratch->Sorted[cur[s.Pixel]++] = s;
+            }
+            // cur[p] now holds the end of pixel p's range; the start is cur[p-1].
+          }
+          for (int p = 0; p < npix; ++p)
+          {
+            const int32_t b = p == 0 ? 0 : scratch->Count[p - 1];
+            const int32_t e = scratch->Count[p];
+            if (b == e)
+            {
+              continue;
+            }
+            Segment* list = scratch->Sorted.data() + b;
+            const int32_t n = e - b;
+            for (int32_t i = 1; i < n; ++i)
+            {
+              const Segment s = list[i];
+              int32_t j = i - 1;
+              while (j >= 0 && list[j].First > s.First)
+              {
+                list[j + 1] = list[j];
+                --j;
+              }
+              list[j + 1] = s;
+            }
+            PixelState& ps = scratch->Pixels[p];
+            if (ps.Done)
+            {
+              continue;
+            }
+            const float len = ps.Length;
+            for (int32_t i = 0; i < n && !ps.Done; ++i)
+            {
+              const Segment& s = list[i];
+              if (!(ps.HasOpen && s.First == ps.Open.Last + 1))
+              {
+                closeOpen(ps, static_cast<uint32_t>(p));
+                ps.Open = Partial();
+                ps.Open.First = s.First;
+                ps.HasOpen = true;
+              }
+              Partial& P = ps.Open;
+              for (int32_t k = s.First; k <= s.Last; ++k)
+              {
+                const float sv = s.Value + s.Slope * static_cast<float>(k - s.First);
+                float r, g, bb, tau;
+                tf.Lookup(sv, r, g, bb, tau);
+                const float alpha = 1.f - std::exp(-tau * len);
+                AddSample(P, r, g, bb, alpha);
+                P.Last = k;
+                ++scratch->Stats.Samples;
+                if (ps.Alpha + (1.f - ps.Alpha) * P.A >= termination)
+                {
+                  ps.Done = true;
+                  ++doneCount;
+                  ++scratch->Stats.TerminatedRays;
+                  break;
+                }
+              }
+            }
+          }
+        }
+        for (int p = 0; p < npix; ++p)
+        {
+          closeOpen(scratch->Pixels[p], static_cast<uint32_t>(p));
+        }
       }
-      for (int p = 0; p < npix; ++p)
-      {
-        closeOpen(scratch->Pixels[p], static_cast<uint32_t>(p));
-      }
-    }
-    pool.Put(scratch);
-  });
+      pool.Put(scratch);
+    });
 
   // --- Gather the partials per pixel.
   for (const auto& list : tileOut)
@@ -1032,15 +1074,18 @@ void Sampler::Sample(const TetMesh& mesh, const View& view, const TransferFuncti
   }
   out.Partials.resize(static_cast<size_t>(out.Offsets.back()));
   // Each pixel belongs to one tile, and a tile lists a pixel's partials in depth order.
-  pfor(ntiles, 1, [&](int64_t tb, int64_t te) {
-    for (int64_t tile = tb; tile < te; ++tile)
+  pfor(ntiles,
+    1,
+    [&](int64_t tb, int64_t te)
     {
-      for (const TilePartial& tp : tileOut[tile])
+      for (int64_t tile = tb; tile < te; ++tile)
       {
-        out.Partials[out.Offsets[tp.Pixel]++] = tp.P;
+        for (const TilePartial& tp : tileOut[tile])
+        {
+          out.Partials[out.Offsets[tp.Pixel]++] = tp.P;
+        }
       }
-    }
-  });
+    });
   // Offsets were advanced to the ends; shift back.
   for (size_t i = out.Offsets.size() - 1; i > 0; --i)
   {

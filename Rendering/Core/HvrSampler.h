@@ -44,7 +44,7 @@ struct SamplerOptions
   int SamplesPerRay = 512;
   /// A ray stops once its opacity reaches this value (>= 1 disables early termination).
   float TerminationOpacity = 0.999f;
-  int TileSize = 32;   ///< screen tile edge in pixels
+  int TileSize = 32;    ///< screen tile edge in pixels
   int ChunkDepth = 128; ///< samples per depth chunk
   /// Optional W x H view depths beyond which a ray takes no sample (opaque geometry).
   const float* DepthLimit = nullptr;
@@ -92,17 +92,26 @@ class Sampler
 {
 public:
   /// Cull and measure the cells. `region` restricts the image part of interest.
-  void Assess(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-    const Rect& region, const ParallelFor& pfor, AssessStats& stats);
+  void Assess(const TetMesh& mesh,
+    const View& view,
+    const TransferFunction& tf,
+    const Rect& region,
+    const ParallelFor& pfor,
+    AssessStats& stats);
 
   /// View-depth range covered by the visible cells (empty if none: lo > hi).
   double DepthMin() const { return this->ZMin; }
   double DepthMax() const { return this->ZMax; }
 
   /// Sample the visible cells with the given depth sampling into partials.
-  void Sample(const TetMesh& mesh, const View& view, const TransferFunction& tf,
-    const DepthSampling& depth, const SamplerOptions& options, const ParallelFor& pfor,
-    PartialImage& out, SampleStats& stats);
+  void Sample(const TetMesh& mesh,
+    const View& view,
+    const TransferFunction& tf,
+    const DepthSampling& depth,
+    const SamplerOptions& options,
+    const ParallelFor& pfor,
+    PartialImage& out,
+    SampleStats& stats);
 
   /// Visible cell ids from the last Assess().
   const std::vector<int64_t>& VisibleCells() const { return this->Cells; }
@@ -124,8 +133,14 @@ public:
   /// Adds to cost[b] (one entry per `block`-pixel image block, row-major) an estimate of the
   /// samples visible cell i takes in block b, from one ray per `stride` x `stride` pixels
   /// clipped by the cell's faces (no exact tests: an estimate for load balancing).
-  void AddBlockSamples(const TetMesh& mesh, const View& view, const DepthSampling& depth,
-    int64_t visibleIndex, int block, int stride, int chunkDepth, std::vector<double>& cost) const;
+  void AddBlockSamples(const TetMesh& mesh,
+    const View& view,
+    const DepthSampling& depth,
+    int64_t visibleIndex,
+    int block,
+    int stride,
+    int chunkDepth,
+    std::vector<double>& cost) const;
 
 private:
   struct CellRecord

@@ -48,7 +48,8 @@ std::string Num(double v)
 } // namespace
 
 std::string StatsToJSON(const FrameStats& st,
-  const std::vector<std::pair<std::string, std::string>>& extra, const std::string& rawMembers)
+  const std::vector<std::pair<std::string, std::string>>& extra,
+  const std::string& rawMembers)
 {
   std::ostringstream o;
   o << "{\n  \"total_seconds\": " << Num(st.TotalSeconds) << ",\n  \"phases\": {";
@@ -92,16 +93,22 @@ std::string StatsTable(const FrameStats& st)
   }
   std::snprintf(line, sizeof(line), "  %-18s %10.4f\n", "total", st.TotalSeconds);
   o << line;
-  std::snprintf(line, sizeof(line),
+  std::snprintf(line,
+    sizeof(line),
     "cells: %lld total, %lld culled (frustum), %lld culled (opacity), %lld invalid, %lld sampled\n",
-    static_cast<long long>(st.Cells.Total), static_cast<long long>(st.Cells.CulledFrustum),
-    static_cast<long long>(st.Cells.CulledOpacity), static_cast<long long>(st.Cells.Invalid),
+    static_cast<long long>(st.Cells.Total),
+    static_cast<long long>(st.Cells.CulledFrustum),
+    static_cast<long long>(st.Cells.CulledOpacity),
+    static_cast<long long>(st.Cells.Invalid),
     static_cast<long long>(st.Sampling.CellsSampled));
   o << line;
-  std::snprintf(line, sizeof(line),
+  std::snprintf(line,
+    sizeof(line),
     "samples: %lld (%d per ray), partials: %lld, peak sample storage: %.2f MiB\n",
-    static_cast<long long>(st.Sampling.Samples), st.Depth.Count,
-    static_cast<long long>(st.Sampling.Partials), st.Sampling.PeakSampleBytes / 1048576.0);
+    static_cast<long long>(st.Sampling.Samples),
+    st.Depth.Count,
+    static_cast<long long>(st.Sampling.Partials),
+    st.Sampling.PeakSampleBytes / 1048576.0);
   o << line;
   return o.str();
 }

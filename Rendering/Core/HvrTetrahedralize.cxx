@@ -56,7 +56,8 @@ void Tetrahedralizer::SplitQuad(const int64_t q[4], int64_t tri[2][3]) const
 
 int Tetrahedralizer::Split(int cellType, const int64_t* ids, std::vector<int64_t>& tets)
 {
-  auto tet = [&tets](int64_t a, int64_t b, int64_t c, int64_t d) {
+  auto tet = [&tets](int64_t a, int64_t b, int64_t c, int64_t d)
+  {
     tets.push_back(a);
     tets.push_back(b);
     tets.push_back(c);
@@ -131,8 +132,12 @@ int Tetrahedralizer::Split(int cellType, const int64_t* ids, std::vector<int64_t
       {
         h[i] = cellType == Voxel ? ids[voxelToHex[i]] : ids[i];
       }
-      static const int faces[6][4] = { { 0, 1, 2, 3 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 },
-        { 1, 2, 6, 5 }, { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
+      static const int faces[6][4] = { { 0, 1, 2, 3 },
+        { 4, 5, 6, 7 },
+        { 0, 1, 5, 4 },
+        { 1, 2, 6, 5 },
+        { 2, 3, 7, 6 },
+        { 3, 0, 4, 7 } };
       double c[3] = { 0, 0, 0 };
       double sc = 0;
       for (int i = 0; i < 8; ++i)
@@ -143,8 +148,7 @@ int Tetrahedralizer::Split(int cellType, const int64_t* ids, std::vector<int64_t
         }
         sc += this->Scalars ? this->Scalars[h[i]] : 0.0;
       }
-      const int64_t centre =
-        this->NumPoints + static_cast<int64_t>(this->ExtraScalars.size());
+      const int64_t centre = this->NumPoints + static_cast<int64_t>(this->ExtraScalars.size());
       for (int k = 0; k < 3; ++k)
       {
         this->ExtraPoints.push_back(c[k] / 8.0);

@@ -4,7 +4,9 @@
 
 namespace hvr
 {
-std::vector<int> AssignTiles(const TileGrid& grid, const std::vector<double>& cost, int ranks,
+std::vector<int> AssignTiles(const TileGrid& grid,
+  const std::vector<double>& cost,
+  int ranks,
   double areaWeight)
 {
   const int n = grid.Count();

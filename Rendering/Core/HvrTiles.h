@@ -39,7 +39,9 @@ struct TileGrid
 
 /// Owner rank of every block: contiguous runs of the serpentine order with balanced cost.
 /// Each block also costs its area times `areaWeight` (so empty regions still spread).
-std::vector<int> AssignTiles(const TileGrid& grid, const std::vector<double>& cost, int ranks,
+std::vector<int> AssignTiles(const TileGrid& grid,
+  const std::vector<double>& cost,
+  int ranks,
   double areaWeight);
 
 /// Bounding rectangle of the blocks owned by `rank` (empty if none).

@@ -6,8 +6,11 @@
 namespace hvr
 {
 
-bool TransferFunction::Set(double lo, double hi, const std::vector<float>& rgb,
-  const std::vector<float>& opacity, double unitDistance)
+bool TransferFunction::Set(double lo,
+  double hi,
+  const std::vector<float>& rgb,
+  const std::vector<float>& opacity,
+  double unitDistance)
 {
   const size_t n = opacity.size();
   this->Entries.clear();

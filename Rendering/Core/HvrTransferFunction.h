@@ -19,8 +19,11 @@ public:
   /// Build from tables sampled at n equidistant scalars over [lo, hi] (n >= 2): rgb is
   /// 3n values in [0,1], opacity n values (clamped to [0, 1]), unitDistance > 0.
   /// Returns false for invalid arguments (the function then maps everything to nothing).
-  bool Set(double lo, double hi, const std::vector<float>& rgb,
-    const std::vector<float>& opacity, double unitDistance);
+  bool Set(double lo,
+    double hi,
+    const std::vector<float>& rgb,
+    const std::vector<float>& opacity,
+    double unitDistance);
 
   int Size() const { return static_cast<int>(this->Tau.size()); }
   double RangeMin() const { return this->Lo; }
@@ -54,7 +57,10 @@ public:
   bool AnyVisible(double smin, double smax) const;
 
   /// True if every scalar maps to zero opacity.
-  bool AllTransparent() const { return this->NextVisible.empty() || this->NextVisible[0] >= this->Size(); }
+  bool AllTransparent() const
+  {
+    return this->NextVisible.empty() || this->NextVisible[0] >= this->Size();
+  }
 
 private:
   double Lo = 0, Hi = 1;

@@ -91,8 +91,7 @@ bool View::Set(const Camera& camera, int width, int height)
 
 void View::ToView(const double world[3], double view[3]) const
 {
-  const double d[3] = { world[0] - this->Eye[0], world[1] - this->Eye[1],
-    world[2] - this->Eye[2] };
+  const double d[3] = { world[0] - this->Eye[0], world[1] - this->Eye[1], world[2] - this->Eye[2] };
   view[0] = Dot(d, this->Right);
   view[1] = Dot(d, this->Up);
   view[2] = Dot(d, this->Dir);

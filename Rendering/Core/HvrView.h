@@ -21,10 +21,10 @@ struct Camera
   double Position[3] = { 0, 0, 1 };
   double FocalPoint[3] = { 0, 0, 0 };
   double ViewUp[3] = { 0, 1, 0 };
-  double ViewAngle = 30.0;     ///< vertical full angle in degrees (perspective)
-  bool Parallel = false;       ///< orthographic projection
-  double ParallelScale = 1.0;  ///< half height of the view in world units (parallel)
-  double Near = 0.01;          ///< clipping range in view depth
+  double ViewAngle = 30.0;    ///< vertical full angle in degrees (perspective)
+  bool Parallel = false;      ///< orthographic projection
+  double ParallelScale = 1.0; ///< half height of the view in world units (parallel)
+  double Near = 0.01;         ///< clipping range in view depth
   double Far = 1000.0;
 };
 
@@ -79,10 +79,13 @@ private:
 /// The sample positions along every ray of a frame.
 struct DepthSampling
 {
-  double Begin = 0;   ///< view depth where sampling starts
-  double Step = 1;    ///< dz
-  int Count = 0;      ///< S
-  double Depth(int64_t k) const { return this->Begin + (static_cast<double>(k) + 0.5) * this->Step; }
+  double Begin = 0; ///< view depth where sampling starts
+  double Step = 1;  ///< dz
+  int Count = 0;    ///< S
+  double Depth(int64_t k) const
+  {
+    return this->Begin + (static_cast<double>(k) + 0.5) * this->Step;
+  }
   /// Smallest k in [0, Count) with Depth(k) >= z, or Count if there is none.
   int64_t FirstAtOrAfter(double z) const;
   /// Largest k in [0, Count) with Depth(k) <= z, or -1 if there is none.

@@ -21,7 +21,10 @@ void PutHeader(MessageKind kind, uint32_t count, uint64_t payload, Bytes& out)
   std::memcpy(out.data() + at, &h, sizeof(h));
 }
 
-bool GetHeader(const uint8_t* data, size_t size, MessageKind kind, WireHeader& h,
+bool GetHeader(const uint8_t* data,
+  size_t size,
+  MessageKind kind,
+  WireHeader& h,
   std::string& error)
 {
   if (!data || size < sizeof(WireHeader))
@@ -37,8 +40,8 @@ bool GetHeader(const uint8_t* data, size_t size, MessageKind kind, WireHeader& h
   }
   if (h.Version != WireVersion)
   {
-    error = "message version " + std::to_string(h.Version) + ", expected " +
-      std::to_string(WireVersion);
+    error =
+      "message version " + std::to_string(h.Version) + ", expected " + std::to_string(WireVersion);
     return false;
   }
   if (h.Kind != static_cast<uint16_t>(kind))
@@ -66,13 +69,13 @@ float FromFixed(uint16_t v)
 {
   return static_cast<float>(v) / 65535.f;
 }
-template <typename T>
+template<typename T>
 void Put(uint8_t*& p, const T& v)
 {
   std::memcpy(p, &v, sizeof(T));
   p += sizeof(T);
 }
-template <typename T>
+template<typename T>
 T Get(const uint8_t*& p)
 {
   T v;
@@ -85,8 +88,10 @@ T Get(const uint8_t*& p)
 void PackPartials(const std::vector<PixelPartial>& partials, Bytes& out)
 {
   const size_t at = out.size();
-  PutHeader(MessageKind::Partials, static_cast<uint32_t>(partials.size()),
-    partials.size() * WirePartialBytes, out);
+  PutHeader(MessageKind::Partials,
+    static_cast<uint32_t>(partials.size()),
+    partials.size() * WirePartialBytes,
+    out);
   uint8_t* p = out.data() + at + sizeof(WireHeader);
   for (const PixelPartial& pp : partials)
   {
@@ -100,8 +105,12 @@ void PackPartials(const std::vector<PixelPartial>& partials, Bytes& out)
   }
 }
 
-bool UnpackPartials(const uint8_t* data, size_t size, int64_t pixels, int32_t samples,
-  std::vector<PixelPartial>& out, std::string& error)
+bool UnpackPartials(const uint8_t* data,
+  size_t size,
+  int64_t pixels,
+  int32_t samples,
+  std::vector<PixelPartial>& out,
+  std::string& error)
 {
   WireHeader h;
   if (!GetHeader(data, size, MessageKind::Partials, h, error))
@@ -146,8 +155,10 @@ bool UnpackPartials(const uint8_t* data, size_t size, int64_t pixels, int32_t sa
 void PackCells(const std::vector<LargeCell>& cells, Bytes& out)
 {
   const size_t at = out.size();
-  PutHeader(MessageKind::LargeCells, static_cast<uint32_t>(cells.size()),
-    cells.size() * WireCellBytes, out);
+  PutHeader(MessageKind::LargeCells,
+    static_cast<uint32_t>(cells.size()),
+    cells.size() * WireCellBytes,
+    out);
   uint8_t* p = out.data() + at + sizeof(WireHeader);
   for (const LargeCell& c : cells)
   {
@@ -205,7 +216,11 @@ void PackTile(const TileImage& t, Bytes& out)
   }
 }
 
-bool UnpackTile(const uint8_t* data, size_t size, int width, int height, TileImage& t,
+bool UnpackTile(const uint8_t* data,
+  size_t size,
+  int width,
+  int height,
+  TileImage& t,
   std::string& error)
 {
   WireHeader h;
@@ -255,8 +270,13 @@ void PackRaw(MessageKind kind, uint32_t count, const void* payload, size_t bytes
   }
 }
 
-bool UnpackRaw(const uint8_t* data, size_t size, MessageKind kind, const uint8_t*& payload,
-  size_t& bytes, uint32_t& count, std::string& error)
+bool UnpackRaw(const uint8_t* data,
+  size_t size,
+  MessageKind kind,
+  const uint8_t*& payload,
+  size_t& bytes,
+  uint32_t& count,
+  std::string& error)
 {
   WireHeader h;
   if (!GetHeader(data, size, kind, h, error))

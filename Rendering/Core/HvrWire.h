@@ -59,8 +59,12 @@ using Bytes = std::vector<uint8_t>;
 
 void PackPartials(const std::vector<PixelPartial>& partials, Bytes& out);
 /// Appends to `out`. pixels: the receiver's image size (W*H); samples: S.
-bool UnpackPartials(const uint8_t* data, size_t size, int64_t pixels, int32_t samples,
-  std::vector<PixelPartial>& out, std::string& error);
+bool UnpackPartials(const uint8_t* data,
+  size_t size,
+  int64_t pixels,
+  int32_t samples,
+  std::vector<PixelPartial>& out,
+  std::string& error);
 
 void PackCells(const std::vector<LargeCell>& cells, Bytes& out);
 bool UnpackCells(const uint8_t* data, size_t size, std::vector<LargeCell>& out, std::string& error);
@@ -75,13 +79,22 @@ struct TileImage
 };
 void PackTile(const TileImage& tile, Bytes& out);
 /// Checks the rectangle against the full image size W x H.
-bool UnpackTile(const uint8_t* data, size_t size, int width, int height, TileImage& out,
+bool UnpackTile(const uint8_t* data,
+  size_t size,
+  int width,
+  int height,
+  TileImage& out,
   std::string& error);
 
 /// A header for generic payloads (statistics).
 void PackRaw(MessageKind kind, uint32_t count, const void* payload, size_t bytes, Bytes& out);
-bool UnpackRaw(const uint8_t* data, size_t size, MessageKind kind, const uint8_t*& payload,
-  size_t& bytes, uint32_t& count, std::string& error);
+bool UnpackRaw(const uint8_t* data,
+  size_t size,
+  MessageKind kind,
+  const uint8_t*& payload,
+  size_t& bytes,
+  uint32_t& count,
+  std::string& error);
 } // namespace hvr
 
 #endif

@@ -29,8 +29,11 @@ struct OwnedMesh
 
 /// n^3 hexahedra over [lo, hi]^3, split with hvr::Tetrahedralizer, point scalars f(x,y,z).
 /// With shuffle, point ids are permuted at random (the split must not depend on them).
-inline OwnedMesh HexBlock(int n, const double lo[3], const double hi[3],
-  const std::function<double(double, double, double)>& f, bool shuffle = false,
+inline OwnedMesh HexBlock(int n,
+  const double lo[3],
+  const double hi[3],
+  const std::function<double(double, double, double)>& f,
+  bool shuffle = false,
   unsigned seed = 1)
 {
   OwnedMesh m;
@@ -51,7 +54,8 @@ inline OwnedMesh HexBlock(int n, const double lo[3], const double hi[3],
       for (int i = 0; i < np; ++i)
       {
         const int64_t id = perm[(static_cast<int64_t>(k) * np + j) * np + i];
-        const double p[3] = { lo[0] + (hi[0] - lo[0]) * i / n, lo[1] + (hi[1] - lo[1]) * j / n,
+        const double p[3] = { lo[0] + (hi[0] - lo[0]) * i / n,
+          lo[1] + (hi[1] - lo[1]) * j / n,
           lo[2] + (hi[2] - lo[2]) * k / n };
         for (int c = 0; c < 3; ++c)
         {
@@ -69,8 +73,13 @@ inline OwnedMesh HexBlock(int n, const double lo[3], const double hi[3],
     {
       for (int i = 0; i < n; ++i)
       {
-        const int64_t hex[8] = { pid(i, j, k), pid(i + 1, j, k), pid(i + 1, j + 1, k),
-          pid(i, j + 1, k), pid(i, j, k + 1), pid(i + 1, j, k + 1), pid(i + 1, j + 1, k + 1),
+        const int64_t hex[8] = { pid(i, j, k),
+          pid(i + 1, j, k),
+          pid(i + 1, j + 1, k),
+          pid(i, j + 1, k),
+          pid(i, j, k + 1),
+          pid(i + 1, j, k + 1),
+          pid(i + 1, j + 1, k + 1),
           pid(i, j + 1, k + 1) };
         split.Split(hvr::Hexahedron, hex, m.Tets);
       }

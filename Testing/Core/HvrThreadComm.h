@@ -71,18 +71,21 @@ public:
       for (int s = 1; s < this->World.N; ++s)
       {
         const double x = this->World.Doubles[s][i];
-        r = op == hvr::ReduceOp::Min ? std::min(r, x) : (op == hvr::ReduceOp::Max ? std::max(r, x) : r + x);
+        r = op == hvr::ReduceOp::Min ? std::min(r, x)
+                                     : (op == hvr::ReduceOp::Max ? std::max(r, x) : r + x);
       }
       v[i] = r;
     }
     this->World.Barrier();
   }
   bool Exchange(const std::vector<std::vector<uint8_t>>& out,
-    std::vector<std::vector<uint8_t>>& in, std::string&) override
+    std::vector<std::vector<uint8_t>>& in,
+    std::string&) override
   {
     for (int d = 0; d < this->World.N; ++d)
     {
-      this->World.Mail[this->Me][d] = d < static_cast<int>(out.size()) ? out[d] : std::vector<uint8_t>();
+      this->World.Mail[this->Me][d] =
+        d < static_cast<int>(out.size()) ? out[d] : std::vector<uint8_t>();
       if (this->Corrupt)
       {
         this->Corrupt(this->Me, d, this->World.Mail[this->Me][d]);
@@ -97,7 +100,8 @@ public:
     this->World.Barrier();
     return true;
   }
-  void Gather(const std::vector<uint8_t>& mine, std::vector<std::vector<uint8_t>>& all,
+  void Gather(const std::vector<uint8_t>& mine,
+    std::vector<std::vector<uint8_t>>& all,
     int root) override
   {
     this->World.Slots[this->Me] = mine;
@@ -121,18 +125,21 @@ private:
 };
 
 /// Runs f(rank, comm) on n threads and waits for them.
-inline void RunRanks(int n, const std::function<void(int, ThreadComm&)>& f,
+inline void RunRanks(int n,
+  const std::function<void(int, ThreadComm&)>& f,
   const std::function<void(int, int, std::vector<uint8_t>&)>& corrupt = nullptr)
 {
   ThreadWorld world(n);
   std::vector<std::thread> threads;
   for (int r = 0; r < n; ++r)
   {
-    threads.emplace_back([&, r] {
-      ThreadComm comm(world, r);
-      comm.Corrupt = corrupt;
-      f(r, comm);
-    });
+    threads.emplace_back(
+      [&, r]
+      {
+        ThreadComm comm(world, r);
+        comm.Corrupt = corrupt;
+        f(r, comm);
+      });
   }
   for (auto& t : threads)
   {

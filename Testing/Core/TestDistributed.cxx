@@ -109,16 +109,22 @@ struct RunResult
   std::vector<std::string> Errors;
 };
 
-RunResult Distributed(const std::vector<OwnedMesh>& pieces, const hvr::View& view,
-  const hvr::TransferFunction& tf, const hvr::SamplerOptions& so, hvr::DistributedOptions dopt,
+RunResult Distributed(const std::vector<OwnedMesh>& pieces,
+  const hvr::View& view,
+  const hvr::TransferFunction& tf,
+  const hvr::SamplerOptions& so,
+  hvr::DistributedOptions dopt,
   const std::function<void(int, int, std::vector<uint8_t>&)>& corrupt = nullptr)
 {
   RunResult run;
   const int n = static_cast<int>(pieces.size());
   std::vector<hvr::DistributedResult> res(n);
-  hvrtest::RunRanks(n,
-    [&](int rank, hvrtest::ThreadComm& comm) {
-      hvr::RenderDistributed(pieces[rank].View(), view, tf, so, dopt, comm, hvr::SequentialFor(), res[rank]);
+  hvrtest::RunRanks(
+    n,
+    [&](int rank, hvrtest::ThreadComm& comm)
+    {
+      hvr::RenderDistributed(
+        pieces[rank].View(), view, tf, so, dopt, comm, hvr::SequentialFor(), res[rank]);
     },
     corrupt);
   run.Image = res[0].RGBA;
@@ -168,17 +174,18 @@ hvr::Camera Perspective(double dist, const double focal[3])
 TEST(Distributed, SamePictureAsOneProcess)
 {
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
-  auto f = [](double x, double y, double z) {
-    return 0.5 + 0.4 * std::sin(5 * x) * std::cos(4 * y) * std::sin(3 * z + 1);
-  };
+  auto f = [](double x, double y, double z)
+  { return 0.5 + 0.4 * std::sin(5 * x) * std::cos(4 * y) * std::sin(3 * z + 1); };
   const OwnedMesh mesh = hvrtest::HexBlock(6, lo, hi, f);
   const auto tf = RampTF(0.8f, 0.1f);
   hvr::SamplerOptions so;
   so.SamplesPerRay = 200;
   so.TileSize = 16;
   const double centre[3] = { 0.5, 0.5, 0.5 }, corner[3] = { 0.3, 0.35, 0.4 };
-  const std::vector<std::pair<std::string, hvr::Camera>> cams = { { "zoom-out", Perspective(3.3, centre) },
-    { "mid-zoom", Perspective(1.7, centre) }, { "zoom-in", Perspective(0.6, corner) } };
+  const std::vector<std::pair<std::string, hvr::Camera>> cams = { { "zoom-out",
+                                                                    Perspective(3.3, centre) },
+    { "mid-zoom", Perspective(1.7, centre) },
+    { "zoom-in", Perspective(0.6, corner) } };
   double worst = 0;
   for (const auto& cam : cams)
   {
@@ -193,8 +200,10 @@ TEST(Distributed, SamePictureAsOneProcess)
         std::vector<OwnedMesh> pieces;
         for (int r = 0; r < n; ++r)
         {
-          pieces.push_back(Piece(mesh,
-            [&](size_t t) {
+          pieces.push_back(Piece(
+            mesh,
+            [&](size_t t)
+            {
               return randomSplit ? static_cast<int>((t * 2654435761u) % n) == r
                                  : std::min(n - 1, static_cast<int>(CentroidX(mesh, t) * n)) == r;
             },
@@ -250,8 +259,11 @@ TEST(Distributed, SeamsOnSamplePositionsAreTakenExactlyOnce)
     std::vector<OwnedMesh> pieces;
     for (int r = 0; r < n; ++r)
     {
-      pieces.push_back(Piece(mesh,
-        [&](size_t t) { return std::min(n - 1, static_cast<int>((CentroidX(mesh, t) + 2 * H) / (4 * H) * n)) == r; },
+      pieces.push_back(Piece(
+        mesh,
+        [&](size_t t) {
+          return std::min(n - 1, static_cast<int>((CentroidX(mesh, t) + 2 * H) / (4 * H) * n)) == r;
+        },
         3 + r));
     }
     for (double threshold : { -1.0, 0.0 })
@@ -314,25 +326,42 @@ TEST(Distributed, MalformedMessagesFailTheFrameEverywhere)
   std::vector<OwnedMesh> pieces;
   for (int r = 0; r < 3; ++r)
   {
-    pieces.push_back(Piece(mesh, [&](size_t t) { return static_cast<int>(t % 3) == r; }, r));
+    pieces.push_back(Piece(
+      mesh, [&](size_t t) { return static_cast<int>(t % 3) == r; }, r));
   }
   hvr::DistributedOptions d;
   d.Threshold = 0; // everything large: large-cell and partial messages both travel
   const std::vector<std::pair<std::string, std::function<void(std::vector<uint8_t>&)>>> damage = {
     { "truncated", [](std::vector<uint8_t>& b) { b.resize(b.size() / 2); } },
-    { "bad magic", [](std::vector<uint8_t>& b) { if (!b.empty()) b[0] ^= 0xff; } },
-    { "bad version", [](std::vector<uint8_t>& b) { if (b.size() > 4) b[4] = 9; } },
+    { "bad magic",
+      [](std::vector<uint8_t>& b)
+      {
+        if (!b.empty())
+          b[0] ^= 0xff;
+      } },
+    { "bad version",
+      [](std::vector<uint8_t>& b)
+      {
+        if (b.size() > 4)
+          b[4] = 9;
+      } },
     { "empty", [](std::vector<uint8_t>& b) { b.clear(); } },
     { "extra bytes", [](std::vector<uint8_t>& b) { b.push_back(1); } },
   };
   for (const auto& dmg : damage)
   {
-    const RunResult run = Distributed(pieces, view, tf, so, d, [&](int from, int to, std::vector<uint8_t>& b) {
-      if (from == 1 && to == 2)
+    const RunResult run = Distributed(pieces,
+      view,
+      tf,
+      so,
+      d,
+      [&](int from, int to, std::vector<uint8_t>& b)
       {
-        dmg.second(b);
-      }
-    });
+        if (from == 1 && to == 2)
+        {
+          dmg.second(b);
+        }
+      });
     EXPECT_FALSE(run.Ok) << dmg.first;
     EXPECT_NE(run.Errors[2].find("rank 2: "), std::string::npos) << run.Errors[2];
     EXPECT_NE(run.Errors[2].find("from rank 1"), std::string::npos) << run.Errors[2];

@@ -7,7 +7,9 @@
 namespace
 {
 // Exact reference on integer coordinates (|c| < 2^20): products fit in __int128.
-int ReferenceOrient(const long long a[3], const long long b[3], const long long c[3],
+int ReferenceOrient(const long long a[3],
+  const long long b[3],
+  const long long c[3],
   const long long d[3])
 {
   __int128 u[3], v[3], w[3];
@@ -81,8 +83,9 @@ TEST(Predicates, NearlyCoplanarDoublesUseTheExactPath)
 TEST(Predicates, PerturbedIsNeverZeroAndAntisymmetric)
 {
   const double a[3] = { 0, 0, 0 }, b[3] = { 1, 0, 0 }, c[3] = { 0, 1, 0 };
-  const double ps[][3] = { { 0.5, 0.25, 0 }, { 0, 0, 0 }, { 1, 0, 0 }, { 0.5, 0.5, 0 },
-    { 7, -3, 0 } };
+  const double ps[][3] = {
+    { 0.5, 0.25, 0 }, { 0, 0, 0 }, { 1, 0, 0 }, { 0.5, 0.5, 0 }, { 7, -3, 0 }
+  };
   for (const auto& p : ps)
   {
     const int s = hvr::Orient3DPerturbed(a, b, c, p);
@@ -109,7 +112,8 @@ TEST(Predicates, PointOnSharedEdgeIsClaimedByExactlyOneTetOfAFan)
     ring[i][1] = std::round(std::sin(ang) * 4) / 4;
     ring[i][2] = 0;
   }
-  auto inside = [](const double* v[4], const double p[3]) {
+  auto inside = [](const double* v[4], const double p[3])
+  {
     // Orient v so that v3 is on the positive side of (v0, v1, v2).
     const double* w[4] = { v[0], v[1], v[2], v[3] };
     if (hvr::Orient3D(w[0], w[1], w[2], w[3]) < 0)
@@ -126,8 +130,13 @@ TEST(Predicates, PointOnSharedEdgeIsClaimedByExactlyOneTetOfAFan)
     }
     return true;
   };
-  const double queries[][3] = { { 0, 0, 0 }, { 0, 0, 0.5 }, { 0, 0, -0.25 }, { 0.125, 0, 0.25 },
-    { 0, 0.125, -0.5 }, { 0.5, 0, 0 }, { 0, 0, 0.999 } };
+  const double queries[][3] = { { 0, 0, 0 },
+    { 0, 0, 0.5 },
+    { 0, 0, -0.25 },
+    { 0.125, 0, 0.25 },
+    { 0, 0.125, -0.5 },
+    { 0.5, 0, 0 },
+    { 0, 0, 0.999 } };
   for (const auto& q : queries)
   {
     int claims = 0;

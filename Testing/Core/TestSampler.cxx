@@ -25,7 +25,8 @@ constexpr double H = 49.0 / 128.0;
 hvrtest::OwnedMesh AlignedBlock(bool shuffle)
 {
   const double lo[3] = { -2 * H, -2 * H, 0 }, hi[3] = { 2 * H, 2 * H, 4 * H };
-  return hvrtest::HexBlock(4, lo, hi, [](double, double, double) { return 0.5; }, shuffle, 11);
+  return hvrtest::HexBlock(
+    4, lo, hi, [](double, double, double) { return 0.5; }, shuffle, 11);
 }
 
 hvr::Camera AxisCamera()
@@ -67,8 +68,8 @@ TEST(Sampler, EverySampleOfAnAlignedHexBlockIsTakenExactlyOnce)
     hvr::FrameResult res;
     for (int threads : { 1, 2 })
     {
-      ASSERT_TRUE(hvr::RenderFrame(mesh.View(), view, tf, NoTermination(98),
-        hvr::ThreadFor(threads), res));
+      ASSERT_TRUE(
+        hvr::RenderFrame(mesh.View(), view, tf, NoTermination(98), hvr::ThreadFor(threads), res));
       const auto& st = res.Stats;
       // The sampled depth range is the block's: [2, 2 + 196/128], 98 samples of 1/64.
       EXPECT_EQ(st.Depth.Begin, 2.0);
@@ -147,7 +148,10 @@ double PerspectiveLength(double a, double b, const double lo[3], const double hi
   return t1 > t0 ? (t1 - t0) * std::sqrt(a * a + b * b + 1) : 0;
 }
 
-void CheckPerspectiveBlock(const hvr::Camera& cam, const double lo[3], const double hi[3], int S,
+void CheckPerspectiveBlock(const hvr::Camera& cam,
+  const double lo[3],
+  const double hi[3],
+  int S,
   double tolerance)
 {
   // Block in world = view coordinates (camera at the origin looking down +z, up +y means
@@ -165,8 +169,7 @@ void CheckPerspectiveBlock(const hvr::Camera& cam, const double lo[3], const dou
   {
     for (int px = 0; px < 48; ++px)
     {
-      const double L =
-        PerspectiveLength(view.RayA(px), view.RayB(py), vlo, vhi, cam.Near);
+      const double L = PerspectiveLength(view.RayA(px), view.RayB(py), vlo, vhi, cam.Near);
       const double expected = 1 - std::exp(-a / u * L);
       worst = std::max(worst, std::fabs(res.RGBA[4 * (py * 48 + px) + 3] - expected));
     }
@@ -254,11 +257,57 @@ TEST(Sampler, CullingCountsFrustumOpacityAndInvalidCells)
 {
   hvrtest::OwnedMesh m;
   m.Points = {
-    0, 0, 2, 0.2, 0, 2, 0, 0.2, 2, 0, 0, 2.2,         // 0-3: tet 0, in view, visible
-    50, 0, 2, 50.2, 0, 2, 50, 0.2, 2, 50, 0, 2.2,     // 4-7: tet 1, far to the side
-    0, 0, 3, 0.2, 0, 3, 0, 0.2, 3, 0, 0, 3.2,         // 8-11: tet 2, transparent scalar
-    0, 0, 4, 0.3, 0.3, 4, 0.6, 0.6, 4, 0.1, 0.2, 4,   // 12-15: tet 3, flat (zero volume)
-    0, 0, 2.5                                          // 16: NaN scalar, used by tet 5
+    0,
+    0,
+    2,
+    0.2,
+    0,
+    2,
+    0,
+    0.2,
+    2,
+    0,
+    0,
+    2.2, // 0-3: tet 0, in view, visible
+    50,
+    0,
+    2,
+    50.2,
+    0,
+    2,
+    50,
+    0.2,
+    2,
+    50,
+    0,
+    2.2, // 4-7: tet 1, far to the side
+    0,
+    0,
+    3,
+    0.2,
+    0,
+    3,
+    0,
+    0.2,
+    3,
+    0,
+    0,
+    3.2, // 8-11: tet 2, transparent scalar
+    0,
+    0,
+    4,
+    0.3,
+    0.3,
+    4,
+    0.6,
+    0.6,
+    4,
+    0.1,
+    0.2,
+    4, // 12-15: tet 3, flat (zero volume)
+    0,
+    0,
+    2.5 // 16: NaN scalar, used by tet 5
   };
   m.Scalars = { 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 1, std::nanf("") };
   m.Tets = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 99, 0, 1, 2, 16 };
@@ -302,7 +351,8 @@ TEST(Sampler, EarlyTerminationAndDepthLimit)
   std::vector<float> limit(128 * 128, 2.25f);
   o = NoTermination(98);
   o.DepthLimit = limit.data();
-  ASSERT_TRUE(hvr::RenderFrame(mesh.View(), view, ConstantTF(0.1f, 1.f), o, hvr::SequentialFor(), limited));
+  ASSERT_TRUE(
+    hvr::RenderFrame(mesh.View(), view, ConstantTF(0.1f, 1.f), o, hvr::SequentialFor(), limited));
   EXPECT_EQ(limited.Stats.Sampling.Samples, 98LL * 98 * 16);
 }
 
@@ -321,7 +371,8 @@ TEST(Sampler, SampleStorageDoesNotGrowWithSamplesPerRay)
   for (int S : { 1000, 16000 })
   {
     hvr::FrameResult res;
-    ASSERT_TRUE(hvr::RenderFrame(mesh.View(), view, tf, NoTermination(S), hvr::SequentialFor(), res));
+    ASSERT_TRUE(
+      hvr::RenderFrame(mesh.View(), view, tf, NoTermination(S), hvr::SequentialFor(), res));
     bytes[i++] = res.Stats.Sampling.PeakSampleBytes;
   }
   // Bounded by the brick size (tile^2 x chunk depth segments), not by S.
@@ -337,8 +388,8 @@ TEST(Sampler, EmptyMeshAndZeroSizeImage)
   EXPECT_FALSE(view.Set(AxisCamera(), 0, 10));
   ASSERT_TRUE(view.Set(AxisCamera(), 8, 8));
   hvr::FrameResult res;
-  ASSERT_TRUE(hvr::RenderFrame(m.View(), view, ConstantTF(1, 1), NoTermination(10),
-    hvr::SequentialFor(), res));
+  ASSERT_TRUE(hvr::RenderFrame(
+    m.View(), view, ConstantTF(1, 1), NoTermination(10), hvr::SequentialFor(), res));
   EXPECT_EQ(res.Stats.Sampling.Samples, 0);
   ASSERT_EQ(res.RGBA.size(), 8u * 8 * 4);
   for (float v : res.RGBA)

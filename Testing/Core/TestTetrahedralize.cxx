@@ -55,8 +55,8 @@ TEST(Tetrahedralize, HexGridIsConformingWhateverThePointNumbering)
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 2, 3 };
   for (bool shuffle : { false, true })
   {
-    const auto m = hvrtest::HexBlock(3, lo, hi, [](double x, double, double) { return x; },
-      shuffle, 5);
+    const auto m = hvrtest::HexBlock(
+      3, lo, hi, [](double x, double, double) { return x; }, shuffle, 5);
     EXPECT_EQ(m.Tets.size() / 4, 27u * 12);
     // Boundary: 6 sides x 9 quads x 2 triangles.
     CheckConforming(m, 6 * 9 * 2);
@@ -75,8 +75,9 @@ TEST(Tetrahedralize, WedgesAndPyramidsMatchOnSharedQuads)
 {
   // A unit cube cut into two wedges along a diagonal plane, plus a pyramid on the top face
   // and on a side; all sharing quads must be cut the same way.
-  std::vector<double> pts = { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1,
-    0, 1, 1, 0.5, 0.5, 2, 2, 0.5, 0.5 };
+  std::vector<double> pts = {
+    0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1, 0.5, 0.5, 2, 2, 0.5, 0.5
+  };
   hvr::Tetrahedralizer s(pts.data(), 10, nullptr);
   hvrtest::OwnedMesh m;
   m.Points = pts;
@@ -121,12 +122,24 @@ TEST(Tetrahedralize, VoxelsMatchHexahedraAndEachOther)
   hvrtest::OwnedMesh m;
   for (int i = 0; i < 2; ++i)
   {
-    const int64_t vox[8] = { id(i, 0, 0), id(i + 1, 0, 0), id(i, 1, 0), id(i + 1, 1, 0),
-      id(i, 0, 1), id(i + 1, 0, 1), id(i, 1, 1), id(i + 1, 1, 1) };
+    const int64_t vox[8] = { id(i, 0, 0),
+      id(i + 1, 0, 0),
+      id(i, 1, 0),
+      id(i + 1, 1, 0),
+      id(i, 0, 1),
+      id(i + 1, 0, 1),
+      id(i, 1, 1),
+      id(i + 1, 1, 1) };
     EXPECT_EQ(s.Split(hvr::Voxel, vox, m.Tets), 12);
   }
-  const int64_t hex[8] = { id(0, 0, 1), id(1, 0, 1), id(1, 1, 1), id(0, 1, 1), id(0, 0, 2),
-    id(1, 0, 2), id(1, 1, 2), id(0, 1, 2) };
+  const int64_t hex[8] = { id(0, 0, 1),
+    id(1, 0, 1),
+    id(1, 1, 1),
+    id(0, 1, 1),
+    id(0, 0, 2),
+    id(1, 0, 2),
+    id(1, 1, 2),
+    id(0, 1, 2) };
   EXPECT_EQ(s.Split(hvr::Hexahedron, hex, m.Tets), 12);
   m.Points = pts;
   m.Points.insert(m.Points.end(), s.ExtraPoints.begin(), s.ExtraPoints.end());

@@ -63,7 +63,9 @@ std::string TestArgs::Value(const std::string& flag) const
   return std::string();
 }
 
-vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n, const double lo[3], const double hi[3],
+vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n,
+  const double lo[3],
+  const double hi[3],
   const std::function<double(double, double, double)>& f)
 {
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
@@ -78,7 +80,8 @@ vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n, const double lo[3], const do
     {
       for (int i = 0; i < np; ++i)
       {
-        const double p[3] = { lo[0] + (hi[0] - lo[0]) * i / n, lo[1] + (hi[1] - lo[1]) * j / n,
+        const double p[3] = { lo[0] + (hi[0] - lo[0]) * i / n,
+          lo[1] + (hi[1] - lo[1]) * j / n,
           lo[2] + (hi[2] - lo[2]) * k / n };
         pts->InsertNextPoint(p);
         s->InsertNextValue(static_cast<float>(f(p[0], p[1], p[2])));
@@ -95,8 +98,13 @@ vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n, const double lo[3], const do
     {
       for (int i = 0; i < n; ++i)
       {
-        const vtkIdType hex[8] = { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k),
-          id(i, j + 1, k), id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1),
+        const vtkIdType hex[8] = { id(i, j, k),
+          id(i + 1, j, k),
+          id(i + 1, j + 1, k),
+          id(i, j + 1, k),
+          id(i, j, k + 1),
+          id(i + 1, j, k + 1),
+          id(i + 1, j + 1, k + 1),
           id(i, j + 1, k + 1) };
         grid->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
       }
@@ -141,7 +149,9 @@ std::vector<unsigned char> GrabRGB(vtkRenderWindow* win, int& w, int& h)
   return std::vector<unsigned char>(data->GetPointer(0), data->GetPointer(0) + 3 * w * h);
 }
 
-bool CompareWithBaseline(vtkRenderWindow* win, const TestArgs& args, const std::string& name,
+bool CompareWithBaseline(vtkRenderWindow* win,
+  const TestArgs& args,
+  const std::string& name,
   int maxDiff)
 {
   auto grab = Grab(win);
@@ -167,8 +177,8 @@ bool CompareWithBaseline(vtkRenderWindow* win, const TestArgs& args, const std::
   c->GetDimensions(cd);
   if (bd[0] != cd[0] || bd[1] != cd[1])
   {
-    std::cerr << name << ": baseline is " << bd[0] << "x" << bd[1] << ", image is " << cd[0]
-              << "x" << cd[1] << "\n";
+    std::cerr << name << ": baseline is " << bd[0] << "x" << bd[1] << ", image is " << cd[0] << "x"
+              << cd[1] << "\n";
     return false;
   }
   vtkDataArray* ba = b->GetPointData()->GetScalars();

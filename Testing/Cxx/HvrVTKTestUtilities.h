@@ -26,7 +26,9 @@ struct TestArgs
 };
 
 /// n x n x n VTK_HEXAHEDRON cells over [lo, hi] with point scalars "s" = f(x, y, z).
-vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n, const double lo[3], const double hi[3],
+vtkSmartPointer<vtkUnstructuredGrid> HexGrid(int n,
+  const double lo[3],
+  const double hi[3],
   const std::function<double(double, double, double)>& f);
 
 /// Writes the window to a PNG file.
@@ -39,7 +41,9 @@ std::vector<unsigned char> GrabRGB(vtkRenderWindow* win, int& w, int& h);
 /// difference and the number of pixels differing by more than 1, writes the current image to
 /// <temp>/<name>.png; passes if the maximum difference is <= maxDiff. A missing baseline is
 /// a failure (the current image is left in <temp> to be reviewed and copied).
-bool CompareWithBaseline(vtkRenderWindow* win, const TestArgs& args, const std::string& name,
+bool CompareWithBaseline(vtkRenderWindow* win,
+  const TestArgs& args,
+  const std::string& name,
   int maxDiff);
 
 /// Counts error and warning events of an object and keeps the last messages.

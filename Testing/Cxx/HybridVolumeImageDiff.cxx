@@ -32,7 +32,8 @@ int main(int argc, char* argv[])
   b->GetOutput()->GetDimensions(db);
   if (da[0] != db[0] || da[1] != db[1])
   {
-    std::cerr << "sizes differ: " << da[0] << "x" << da[1] << " vs " << db[0] << "x" << db[1] << "\n";
+    std::cerr << "sizes differ: " << da[0] << "x" << da[1] << " vs " << db[0] << "x" << db[1]
+              << "\n";
     return 1;
   }
   vtkDataArray* x = a->GetOutput()->GetPointData()->GetScalars();
@@ -44,14 +45,15 @@ int main(int argc, char* argv[])
   {
     for (int c = 0; c < nc; ++c)
     {
-      const int d = std::abs(static_cast<int>(x->GetComponent(p, c)) - static_cast<int>(y->GetComponent(p, c)));
+      const int d =
+        std::abs(static_cast<int>(x->GetComponent(p, c)) - static_cast<int>(y->GetComponent(p, c)));
       worst = std::max(worst, d);
       lit += x->GetComponent(p, c) > 0;
     }
   }
   const int tol = std::atoi(argv[3]);
-  std::cout << "max channel difference " << worst << "/255 (tolerance " << tol << "), "
-            << lit << " lit channels in " << argv[1] << "\n";
+  std::cout << "max channel difference " << worst << "/255 (tolerance " << tol << "), " << lit
+            << " lit channels in " << argv[1] << "\n";
   if (lit == 0)
   {
     std::cout << "the reference image is black: nothing was compared\n";

@@ -43,8 +43,11 @@ namespace
 {
 // Exact optical depth along the segment p0 -> p1 through the mesh: clip the segment to each
 // tet, interpolate the scalar linearly, integrate the piecewise-linear attenuation exactly.
-double ExactOpticalDepth(vtkUnstructuredGrid* g, vtkPiecewiseFunction* op, double unit,
-  const double p0[3], const double p1[3])
+double ExactOpticalDepth(vtkUnstructuredGrid* g,
+  vtkPiecewiseFunction* op,
+  double unit,
+  const double p0[3],
+  const double p1[3])
 {
   vtkDataArray* s = g->GetPointData()->GetScalars();
   double d[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
@@ -82,26 +85,36 @@ double ExactOpticalDepth(vtkUnstructuredGrid* g, vtkPiecewiseFunction* op, doubl
       nrm[0] = e1[1] * e2[2] - e1[2] * e2[1];
       nrm[1] = e1[2] * e2[0] - e1[0] * e2[2];
       nrm[2] = e1[0] * e2[1] - e1[1] * e2[0];
-      auto side = [&](const double* p) {
-        return nrm[0] * (p[0] - v[f[0]][0]) + nrm[1] * (p[1] - v[f[0]][1]) + nrm[2] * (p[2] - v[f[0]][2]);
+      auto side = [&](const double* p)
+      {
+        return nrm[0] * (p[0] - v[f[0]][0]) + nrm[1] * (p[1] - v[f[0]][1]) +
+          nrm[2] * (p[2] - v[f[0]][2]);
       };
       const double sgn = side(v[f[3]]) > 0 ? 1 : -1;
       const double h0 = sgn * side(p0);
       const double h1 = sgn * (nrm[0] * d[0] + nrm[1] * d[1] + nrm[2] * d[2]);
       if (h1 == 0)
       {
-        if (h0 < 0) { empty = true; break; }
+        if (h0 < 0)
+        {
+          empty = true;
+          break;
+        }
         continue;
       }
       const double t = -h0 / h1;
-      if (h1 > 0) t0 = std::max(t0, t); else t1 = std::min(t1, t);
+      if (h1 > 0)
+        t0 = std::max(t0, t);
+      else
+        t1 = std::min(t1, t);
     }
     if (empty || t1 <= t0)
     {
       continue;
     }
     // Scalar at a point: barycentric interpolation.
-    auto scalarAt = [&](double t) {
+    auto scalarAt = [&](double t)
+    {
       const double p[3] = { p0[0] + t * d[0], p0[1] + t * d[1], p0[2] + t * d[2] };
       double m[3][3], r[3];
       for (int k = 0; k < 3; ++k)
@@ -112,7 +125,8 @@ double ExactOpticalDepth(vtkUnstructuredGrid* g, vtkPiecewiseFunction* op, doubl
         r[k] = p[k] - v[0][k];
       }
       // Solve r = b1 m0 + b2 m1 + b3 m2 with Cramer's rule (columns m0, m1, m2).
-      auto det3 = [](const double a[3], const double b[3], const double c3[3]) {
+      auto det3 = [](const double a[3], const double b[3], const double c3[3])
+      {
         return a[0] * (b[1] * c3[2] - b[2] * c3[1]) - b[0] * (a[1] * c3[2] - a[2] * c3[1]) +
           c3[0] * (a[1] * b[2] - a[2] * b[1]);
       };
@@ -150,8 +164,12 @@ struct Rendered
   vtkSmartPointer<vtkRenderer> Renderer;
 };
 
-Rendered RenderWith(vtkUnstructuredGridVolumeMapper* mapper, vtkUnstructuredGrid* grid,
-  vtkVolumeProperty* prop, int w, int h, const std::string& png)
+Rendered RenderWith(vtkUnstructuredGridVolumeMapper* mapper,
+  vtkUnstructuredGrid* grid,
+  vtkVolumeProperty* prop,
+  int w,
+  int h,
+  const std::string& png)
 {
   Rendered r;
   mapper->SetInputData(grid);
@@ -183,7 +201,8 @@ Rendered RenderWith(vtkUnstructuredGridVolumeMapper* mapper, vtkUnstructuredGrid
 std::vector<unsigned char> AsDrawnByVTKHelper(vtkFloatArray* img, int w, int h)
 {
   std::vector<unsigned char> out(3 * static_cast<size_t>(w) * h);
-  auto axis = [](int i, int n, int& j0, double& f) {
+  auto axis = [](int i, int n, int& j0, double& f)
+  {
     const double u = (i + 0.5) * (n - 1) / n;
     j0 = std::min(static_cast<int>(std::floor(u)), n - 2);
     f = u - j0;
@@ -200,7 +219,8 @@ std::vector<unsigned char> AsDrawnByVTKHelper(vtkFloatArray* img, int w, int h)
       axis(x, w, x0, fx);
       for (int c = 0; c < 3; ++c)
       {
-        auto at = [&](int xx, int yy) {
+        auto at = [&](int xx, int yy)
+        {
           const double v = img->GetComponent(static_cast<vtkIdType>(yy) * w + xx, c);
           return std::round(std::min(1.0, std::max(0.0, v)) * 255.0); // the 8-bit texture
         };
@@ -279,7 +299,8 @@ int TestAgreementWithVTK(int argc, char* argv[])
     ours->SetSamplesPerRay(2000);
     ours->SetEarlyRayTerminationOpacity(1.0);
     const std::string tag = varying ? "varying" : "constant";
-    Rendered a = RenderWith(ours, grid, prop, w, h, args.Temporary + "/Agreement-hybrid-" + tag + ".png");
+    Rendered a =
+      RenderWith(ours, grid, prop, w, h, args.Temporary + "/Agreement-hybrid-" + tag + ".png");
     vtkNew<vtkFloatArray> oursAlpha;
     ours->GetLastImage(oursAlpha);
 
@@ -288,7 +309,8 @@ int TestAgreementWithVTK(int argc, char* argv[])
     bunyk->SetRayIntegrator(integrator);
     bunyk->AutoAdjustSampleDistancesOff();
     bunyk->SetImageSampleDistance(1.0);
-    Rendered b = RenderWith(bunyk, grid, prop, w, h, args.Temporary + "/Agreement-bunyk-" + tag + ".png");
+    Rendered b =
+      RenderWith(bunyk, grid, prop, w, h, args.Temporary + "/Agreement-bunyk-" + tag + ".png");
     if (!check(a.RGB.size() == b.RGB.size() && !a.RGB.empty(), name + ": both images rendered"))
     {
       return 1;
@@ -311,7 +333,8 @@ int TestAgreementWithVTK(int argc, char* argv[])
       bw->SetRayIntegrator(iw);
       bw->AutoAdjustSampleDistancesOff();
       bw->SetImageSampleDistance(1.0);
-      vtkWhite = RenderWith(bw, grid, wprop, w, h, args.Temporary + "/Agreement-bunyk-white.png").RGB;
+      vtkWhite =
+        RenderWith(bw, grid, wprop, w, h, args.Temporary + "/Agreement-bunyk-white.png").RGB;
     }
 
     // 1. Exact answer on a grid of pixels.
@@ -354,7 +377,8 @@ int TestAgreementWithVTK(int argc, char* argv[])
     std::cout << "\n";
     if (varying)
     {
-      check(vtkCloser == 0, name + ": ours is at least as close to the exact answer as VTK's at every pixel");
+      check(vtkCloser == 0,
+        name + ": ours is at least as close to the exact answer as VTK's at every pixel");
     }
     check(worstOurs < 2e-3, name + ": opacity within 2e-3 of the exact integral");
 
@@ -363,7 +387,8 @@ int TestAgreementWithVTK(int argc, char* argv[])
       std::vector<unsigned char> exact(a.RGB.size());
       for (size_t i = 0; i < exact.size(); ++i)
       {
-        const double v = oursAlpha->GetComponent(static_cast<vtkIdType>(i / 3), static_cast<int>(i % 3));
+        const double v =
+          oursAlpha->GetComponent(static_cast<vtkIdType>(i / 3), static_cast<int>(i % 3));
         exact[i] = static_cast<unsigned char>(std::lround(std::min(1.0, std::max(0.0, v)) * 255.0));
       }
       const Diff e = Compare(a.RGB, exact);
@@ -374,7 +399,8 @@ int TestAgreementWithVTK(int argc, char* argv[])
     // 2./3. Agreement with VTK's mapper (ours resampled as VTK's helper draws VTK's image).
     const Diff d = Compare(AsDrawnByVTKHelper(oursAlpha, w, h), b.RGB);
     std::cout << name << " vs vtkUnstructuredGridVolumeRayCastMapper: mean " << d.Mean
-              << "/255 (signed " << d.Signed << "), p99 " << d.P99 << "/255, max " << d.Max << "/255\n";
+              << "/255 (signed " << d.Signed << "), p99 " << d.P99 << "/255, max " << d.Max
+              << "/255\n";
     if (!varying)
     {
       check(d.Mean <= 1.0, name + ": mean channel difference <= 1/255");

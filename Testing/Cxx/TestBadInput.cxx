@@ -149,7 +149,8 @@ int TestBadInput(int argc, char* argv[])
     auto g = Tets(2);
     g->GetPoints()->SetPoint(7, 0.35, 0.3, 0); // tet 1 flat: all four points at z = 0
     const double lit = scene.Render(g);
-    check(scene.Messages->Warnings == 1, "zero-volume tet: one warning (" + scene.Messages->Last + ")");
+    check(
+      scene.Messages->Warnings == 1, "zero-volume tet: one warning (" + scene.Messages->Last + ")");
     check(lit > 0, "zero-volume tet: the other cell is rendered");
   }
   {
@@ -159,7 +160,8 @@ int TestBadInput(int argc, char* argv[])
     const vtkIdType neg[4] = { 0, -5, 2, 3 };
     g->InsertNextCell(VTK_TETRA, 4, neg);
     const double lit = scene.Render(g);
-    check(scene.Messages->Warnings == 1, "point ids out of range: one warning (" + scene.Messages->Last + ")");
+    check(scene.Messages->Warnings == 1,
+      "point ids out of range: one warning (" + scene.Messages->Last + ")");
     check(lit > 0, "point ids out of range: the valid cells are rendered");
   }
   {
@@ -183,8 +185,8 @@ int TestBadInput(int argc, char* argv[])
     const vtkIdType few[3] = { 0, 1, 2 };
     g->InsertNextCell(VTK_TETRA, 3, few);
     const double lit = scene.Render(g);
-    check(scene.Messages->Warnings == 2, "unsupported 3D type and wrong point count: warnings (" +
-        scene.Messages->Last + ")");
+    check(scene.Messages->Warnings == 2,
+      "unsupported 3D type and wrong point count: warnings (" + scene.Messages->Last + ")");
     check(lit > 0, "unsupported cells: the tets are rendered");
   }
   {
@@ -196,7 +198,8 @@ int TestBadInput(int argc, char* argv[])
     v->SetName("v");
     g->GetPointData()->SetScalars(v);
     scene.Render(g);
-    check(scene.Messages->Errors == 1, "3-component scalars: one error (" + scene.Messages->Last + ")");
+    check(
+      scene.Messages->Errors == 1, "3-component scalars: one error (" + scene.Messages->Last + ")");
   }
   {
     auto g = Tets(1);

@@ -23,7 +23,7 @@
 
 namespace
 {
-const double A = 0.8, U = 0.5;          // scalar opacity and unit distance
+const double A = 0.8, U = 0.5;            // scalar opacity and unit distance
 const double RGB[3] = { 1.0, 0.5, 0.25 }; // constant colour
 
 // Length inside [lo, hi] of the segment of the line p0 + t (p1 - p0), t in [0, 1].
@@ -59,8 +59,14 @@ double SegmentInBox(const double p0[3], const double p1[3], const double lo[3], 
 }
 
 // Renders the block and returns the worst |alpha - expected| and |colour - expected|.
-double Check(vtkUnstructuredGrid* grid, const double lo[3], const double hi[3], vtkCamera* setup,
-  int samples, int width, int height, const char* what)
+double Check(vtkUnstructuredGrid* grid,
+  const double lo[3],
+  const double hi[3],
+  vtkCamera* setup,
+  int samples,
+  int width,
+  int height,
+  const char* what)
 {
   vtkNew<vtkColorTransferFunction> color;
   color->AddRGBPoint(0.0, RGB[0], RGB[1], RGB[2]);
@@ -150,7 +156,8 @@ int TestMapperBlockAccuracy(int argc, char* argv[])
   {
     std::ostringstream w;
     w << "orthographic, S=" << S;
-    check(Check(block, lo, hi, ortho, S, 128, 128, w.str().c_str()) < 1e-3, w.str() + " within 1e-3");
+    check(
+      Check(block, lo, hi, ortho, S, 128, 128, w.str().c_str()) < 1e-3, w.str() + " within 1e-3");
   }
 
   // Perspective, off-axis box.
@@ -162,8 +169,8 @@ int TestMapperBlockAccuracy(int argc, char* argv[])
   persp->SetViewUp(0, 1, 0);
   persp->SetViewAngle(40);
   persp->SetClippingRange(0.1, 100);
-  check(Check(pblock, plo, phi, persp, 4000, 64, 48, "perspective") < 1e-3,
-    "perspective within 1e-3");
+  check(
+    Check(pblock, plo, phi, persp, 4000, 64, 48, "perspective") < 1e-3, "perspective within 1e-3");
 
   // Camera inside the block: rays start at the near plane.
   const double ilo[3] = { -1, -1.1, -1 }, ihi[3] = { 1.2, 1, 1.3 };

@@ -107,8 +107,8 @@ int TestOpaqueGeometry(int argc, char* argv[])
   const unsigned char* c = &rgb[3 * (50 * 100 + 50)];
   const double er = (0.2 * expectOver + (1 - expectOver) * 1.0) * 255;
   const double eg = 0.4 * expectOver * 255, eb = 1.0 * expectOver * 255;
-  std::cout << "window pixel " << int(c[0]) << " " << int(c[1]) << " " << int(c[2])
-            << ", expected " << er << " " << eg << " " << eb << "\n";
+  std::cout << "window pixel " << int(c[0]) << " " << int(c[1]) << " " << int(c[2]) << ", expected "
+            << er << " " << eg << " " << eb << "\n";
   check(std::fabs(c[0] - er) <= 3 && std::fabs(c[1] - eg) <= 3 && std::fabs(c[2] - eb) <= 3,
     "blended over the opaque geometry");
   return check.Result();

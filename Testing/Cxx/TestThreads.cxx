@@ -26,8 +26,8 @@ int TestThreads(int argc, char* argv[])
 {
   hvrtest::TestArgs args(argc, argv);
   hvrtest::Checker check;
-  const std::string expected = args.Has("--expect-backend") ? args.Value("--expect-backend")
-                                                            : std::string("STDThread");
+  const std::string expected =
+    args.Has("--expect-backend") ? args.Value("--expect-backend") : std::string("STDThread");
   vtkNew<vtkEnzoLikeSource> src;
   src->SetNumberOfCells(50000);
   src->Update();
