@@ -11,6 +11,7 @@ endif ()
 option(BUILD_SHARED_LIBS "Build shared libraries (the plugin must be shared)" ON)
 option(BUILD_TESTING "Build the tests" ON)
 option(HYBRID_VOLUME_ASAN "Build with AddressSanitizer and UBSan" OFF)
+option(HYBRID_VOLUME_USE_MPI "Use MPI's non-blocking sends for the direct-send exchanges (when VTK has ParallelMPI)" ON)
 
 if (HYBRID_VOLUME_ASAN)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -18,7 +19,8 @@ if (HYBRID_VOLUME_ASAN)
 endif ()
 
 find_package(ParaView 5.11 REQUIRED)
-find_package(MPI COMPONENTS C CXX)
+# Statistics are written as JSON (Debian: nlohmann-json3-dev, header only).
+find_package(nlohmann_json 3 REQUIRED)
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")

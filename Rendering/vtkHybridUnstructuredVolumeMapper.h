@@ -67,10 +67,8 @@
 
 #include <memory> // For std::unique_ptr
 
-class vtkDataArray;
 class vtkFloatArray;
 class vtkMultiProcessController;
-class vtkUnstructuredGridBase;
 
 class HYBRIDVOLUMERENDERING_EXPORT vtkHybridUnstructuredVolumeMapper
   : public vtkUnstructuredGridVolumeMapper
@@ -143,10 +141,15 @@ public:
   ///@}
 
   /**
-   * Statistics of the last render as a JSON object: total_seconds, phases (name ->
-   * seconds), prepare_seconds (input conversion, only when the input changed), cells
-   * {total, culled_frustum, culled_opacity, invalid, visible, sampled}, samples, partials,
-   * peak_sample_bytes, image [W, H], samples_per_ray, threads, smp_backend.
+   * Statistics of the last render as a JSON object, the same on one process and on N:
+   * total_seconds, phases (this rank: setup, the frame's steps assess, classify,
+   * assign_tiles, sample_small_cells, exchange_large_cells, sample_large_cells,
+   * exchange_partials, composite, collect, statistics, then draw), prepare_seconds (input
+   * conversion, only when the input changed), cells {total, culled_frustum, culled_opacity,
+   * invalid, visible, small, large, sampled}, samples, segments, partials, exact_tests,
+   * terminated_rays, peak_sample_bytes, image [W, H], samples_per_ray, depth_range, mode,
+   * ranks, load_imbalance, bytes_sent, threshold, per_rank [...] (every rank's steps and
+   * counters, the paper's Table 3), threads, smp_backend. Counts are sums over the ranks.
    */
   const char* GetLastFrameStatistics();
 
@@ -222,8 +225,9 @@ public:
   };
   ///@{
   /**
-   * Where the whole image is assembled: on rank 0 (default), on all ranks, or nowhere (each
-   * rank keeps and draws its own tiles, for an outer compositor such as IceT).
+   * Where the whole image is assembled: on rank 0 (default), on all ranks, or nowhere. A rank
+   * that does not receive the whole image draws its own tiles (for an outer compositor such
+   * as IceT, COLLECT_NONE).
    */
   vtkSetClampMacro(ImageCollection, int, COLLECT_ON_ROOT, COLLECT_NONE);
   vtkGetMacro(ImageCollection, int);
@@ -247,8 +251,8 @@ public:
   void UpdateGlobalBounds();
 
   /**
-   * Per-rank statistics table of the last parallel render, in the shape of the paper's
-   * Table 3 (empty after a serial render).
+   * Per-rank statistics table of the last render, in the shape of the paper's Table 3 (one
+   * column per rank; one column on one process).
    */
   const char* GetLastParallelStatisticsTable();
 
@@ -278,11 +282,12 @@ private:
   vtkHybridUnstructuredVolumeMapper(const vtkHybridUnstructuredVolumeMapper&) = delete;
   void operator=(const vtkHybridUnstructuredVolumeMapper&) = delete;
 
-  void BuildTetrahedra(vtkUnstructuredGridBase* input,
-    vtkDataArray* scalars,
-    int cellFlag,
-    vtkVolume* vol);
-  void RenderPrepared(vtkRenderer* ren, vtkVolume* vol, double tStart, bool parallel);
+  // The steps of Render(), after the input is brought up to date.
+  struct FrameSetup;
+  bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, bool parallel, FrameSetup& setup);
+  bool RunFrame(const FrameSetup& setup, bool parallel);
+  void DrawImage(vtkRenderer* ren, int width, int height);
+  void ReportFrame(double startSeconds);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

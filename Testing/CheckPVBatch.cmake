@@ -80,7 +80,7 @@ if (NOT N EQUAL 1)
     RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 240)
   math(EXPR last "${N} - 1")
   if (NOT rc EQUAL 0 OR NOT "${o}${e}" MATCHES "load imbalance \\(slowest busy / average busy\\)"
-      OR NOT "${o}${e}" MATCHES "rank ${last}" OR NOT "${o}${e}" MATCHES "sc_processing")
+      OR NOT "${o}${e}" MATCHES "rank ${last}" OR NOT "${o}${e}" MATCHES "sample_small_cells")
     message(SEND_ERROR "--log-statistics on ${N} ranks: no per-rank statistics table (exit ${rc})\n${o}\n${e}")
   endif ()
 endif ()

@@ -2,12 +2,12 @@
 # compositor, camera/screen mapping, exact predicates, cell splitting.
 set(_hvr_core_sources
   HvrCompositor.cxx
-  HvrDistributed.cxx
+  HvrCostModel.cxx
   HvrFrame.cxx
   HvrParallel.cxx
   HvrPredicates.cxx
   HvrSampler.cxx
-  HvrStatsReport.cxx
+  HvrStatistics.cxx
   HvrTetrahedralize.cxx
   HvrTiles.cxx
   HvrTransferFunction.cxx
@@ -20,7 +20,7 @@ set_target_properties(HybridVolumeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(HybridVolumeCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_features(HybridVolumeCore PUBLIC cxx_std_17)
 find_package(Threads REQUIRED)
-target_link_libraries(HybridVolumeCore PUBLIC Threads::Threads)
+target_link_libraries(HybridVolumeCore PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
 # The exactness arguments (predicate error bounds, bit-identical sample positions on every
 # process) assume plain IEEE double arithmetic: no fused multiply-add contraction.
 target_compile_options(HybridVolumeCore PRIVATE -ffp-contract=off)

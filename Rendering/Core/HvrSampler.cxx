@@ -1,6 +1,9 @@
 #include "HvrSampler.h"
 
+#include "HvrGroup.h"
 #include "HvrPredicates.h"
+#include "HvrTetGeometry.h"
+#include "HvrTiles.h"
 
 #include <algorithm>
 #include <atomic>
@@ -24,136 +27,6 @@ void PartialImage::Clear(int w, int h)
 namespace
 {
 constexpr double Inf = std::numeric_limits<double>::infinity();
-
-inline double Dot(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline void Sub(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[0] - b[0];
-  c[1] = a[1] - b[1];
-  c[2] = a[2] - b[2];
-}
-inline void Cross(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-inline double Norm1(const double a[3])
-{
-  return std::fabs(a[0]) + std::fabs(a[1]) + std::fabs(a[2]);
-}
-
-// Faces (a, b, c) of a positively oriented tet (Orient3D(v0, v1, v2, v3) > 0), each listed
-// so that the opposite vertex lies on its positive side.
-constexpr int FaceVerts[4][3] = { { 0, 1, 2 }, { 0, 3, 1 }, { 0, 2, 3 }, { 1, 3, 2 } };
-
-/// Per-cell data the rasterizer needs, rebuilt each time a cell is sampled in a brick.
-struct TetSetup
-{
-  double V[4][3];
-  double N[4][3]; // inward normals: h_f(p) = N_f . p - D_f > 0 inside
-  double D[4];
-  double Delta[4]; // proven bound on |h_f(p) computed - exact| (times a safety factor)
-  double G[3];     // scalar gradient in view space
-  double SC;       // scalar at the view origin: s(p) = SC + G . p
-  bool Constant;
-  float Value;
-
-  bool Init(const TetMesh& mesh, const double* viewPts, int64_t cell)
-  {
-    const int64_t* ids = mesh.Tets + 4 * cell;
-    int64_t id[4] = { ids[0], ids[1], ids[2], ids[3] };
-    for (int i = 0; i < 4; ++i)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        this->V[i][c] = viewPts[3 * id[i] + c];
-      }
-    }
-    const int orient = Orient3D(this->V[0], this->V[1], this->V[2], this->V[3]);
-    if (orient == 0)
-    {
-      return false;
-    }
-    if (orient < 0)
-    {
-      std::swap(id[0], id[1]);
-      for (int c = 0; c < 3; ++c)
-      {
-        std::swap(this->V[0][c], this->V[1][c]);
-      }
-    }
-    double r = 0;
-    for (int i = 0; i < 4; ++i)
-    {
-      r = std::max(r,
-        std::max(
-          std::fabs(this->V[i][0]), std::max(std::fabs(this->V[i][1]), std::fabs(this->V[i][2]))));
-    }
-    for (int f = 0; f < 4; ++f)
-    {
-      const double* a = this->V[FaceVerts[f][0]];
-      const double* b = this->V[FaceVerts[f][1]];
-      const double* c = this->V[FaceVerts[f][2]];
-      double u[3], v[3];
-      Sub(b, a, u);
-      Sub(c, a, v);
-      Cross(u, v, this->N[f]);
-      this->D[f] = Dot(this->N[f], a);
-      const double m =
-        Norm1(u) * Norm1(v) * 4.0 * r + Norm1(this->N[f]) * 2.0 * r + std::fabs(this->D[f]);
-      this->Delta[f] = 1e-12 * m + 1e-300;
-    }
-    if (mesh.CellScalars)
-    {
-      this->Constant = true;
-      this->Value = mesh.Scalars[cell];
-      this->G[0] = this->G[1] = this->G[2] = 0;
-      this->SC = this->Value;
-      return true;
-    }
-    this->Constant = false;
-    double e1[3], e2[3], e3[3];
-    Sub(this->V[1], this->V[0], e1);
-    Sub(this->V[2], this->V[0], e2);
-    Sub(this->V[3], this->V[0], e3);
-    double c23[3], c31[3], c12[3];
-    Cross(e2, e3, c23);
-    Cross(e3, e1, c31);
-    Cross(e1, e2, c12);
-    const double det = Dot(e1, c23);
-    if (!(det != 0) || !std::isfinite(det))
-    {
-      return false;
-    }
-    const double s0 = mesh.Scalars[id[0]];
-    const double d1 = mesh.Scalars[id[1]] - s0;
-    const double d2 = mesh.Scalars[id[2]] - s0;
-    const double d3 = mesh.Scalars[id[3]] - s0;
-    for (int c = 0; c < 3; ++c)
-    {
-      this->G[c] = (d1 * c23[c] + d2 * c31[c] + d3 * c12[c]) / det;
-    }
-    this->SC = s0 - Dot(this->G, this->V[0]);
-    return true;
-  }
-
-  bool ExactInside(const double p[3]) const
-  {
-    for (int f = 0; f < 4; ++f)
-    {
-      if (Orient3DPerturbed(
-            this->V[FaceVerts[f][0]], this->V[FaceVerts[f][1]], this->V[FaceVerts[f][2]], p) <= 0)
-      {
-        return false;
-      }
-    }
-    return true;
-  }
-};
 
 struct Segment
 {
@@ -183,14 +56,15 @@ struct Scratch
 {
   std::vector<Segment> Segments;
   std::vector<Segment> Sorted;
-  std::vector<int32_t> Count;
+  std::vector<int64_t> Offsets, Cursor;
   std::vector<PixelState> Pixels;
   SampleStats Stats;
   int64_t Bytes() const
   {
     return static_cast<int64_t>(
       (this->Segments.capacity() + this->Sorted.capacity()) * sizeof(Segment) +
-      this->Count.capacity() * sizeof(int32_t) + this->Pixels.capacity() * sizeof(PixelState));
+      (this->Offsets.capacity() + this->Cursor.capacity()) * sizeof(int64_t) +
+      this->Pixels.capacity() * sizeof(PixelState));
   }
 };
 
@@ -371,7 +245,34 @@ void RasterizeCell(const BrickContext& ctx,
         const double p[3] = { ortho ? a : a * z, ortho ? b : b * z, z };
         return t.ExactInside(p);
       };
-      int64_t first, last;
+      // Scalar along the ray, linear in the view depth.
+      auto emit = [&](int64_t first, int64_t last)
+      {
+        double s0, slope;
+        if (t.Constant)
+        {
+          s0 = t.Value;
+          slope = 0;
+        }
+        else if (ortho)
+        {
+          const double base = t.SC + t.G[0] * a + t.G[1] * b;
+          s0 = base + t.G[2] * ds.Depth(first);
+          slope = t.G[2] * ds.Step;
+        }
+        else
+        {
+          const double g = t.G[0] * a + t.G[1] * b + t.G[2];
+          s0 = t.SC + g * ds.Depth(first);
+          slope = g * ds.Step;
+        }
+        scratch.Segments.push_back({ local,
+          static_cast<int32_t>(first),
+          static_cast<int32_t>(last),
+          static_cast<float>(s0),
+          static_cast<float>(slope) });
+      };
+      int64_t first = kpLo, last;
       if (ksLo <= ksHi)
       {
         first = ksLo;
@@ -388,7 +289,6 @@ void RasterizeCell(const BrickContext& ctx,
       else
       {
         // No sample is sure: the inside samples (an interval) are found by testing.
-        first = kpLo;
         while (first <= kpHi && !exact(first))
         {
           ++first;
@@ -403,30 +303,7 @@ void RasterizeCell(const BrickContext& ctx,
           --last;
         }
       }
-      // Scalar along the ray, linear in the view depth.
-      double s0, slope;
-      if (t.Constant)
-      {
-        s0 = t.Value;
-        slope = 0;
-      }
-      else if (ortho)
-      {
-        const double base = t.SC + t.G[0] * a + t.G[1] * b;
-        s0 = base + t.G[2] * ds.Depth(first);
-        slope = t.G[2] * ds.Step;
-      }
-      else
-      {
-        const double g = t.G[0] * a + t.G[1] * b + t.G[2];
-        s0 = t.SC + g * ds.Depth(first);
-        slope = g * ds.Step;
-      }
-      scratch.Segments.push_back({ local,
-        static_cast<int32_t>(first),
-        static_cast<int32_t>(last),
-        static_cast<float>(s0),
-        static_cast<float>(slope) });
+      emit(first, last);
     }
   }
 }
@@ -441,7 +318,6 @@ void Sampler::Assess(const TetMesh& mesh,
 {
   stats = AssessStats();
   stats.Total = mesh.NumberOfTets;
-  this->Records.clear();
   this->Cells.clear();
   this->ZMin = 1;
   this->ZMax = 0;
@@ -464,8 +340,8 @@ void Sampler::Assess(const TetMesh& mesh,
   }
 
   // Points to view space.
-  this->ViewPoints.resize(3 * static_cast<size_t>(mesh.NumberOfPoints));
-  double* vp = this->ViewPoints.data();
+  this->Points.resize(3 * static_cast<size_t>(mesh.NumberOfPoints));
+  double* vp = this->Points.data();
   pfor(mesh.NumberOfPoints,
     4096,
     [&](int64_t b, int64_t e)
@@ -478,7 +354,7 @@ void Sampler::Assess(const TetMesh& mesh,
 
   const int64_t block = 8192;
   const int64_t nblocks = (mesh.NumberOfTets + block - 1) / block;
-  std::vector<std::vector<CellRecord>> blockRecords(nblocks);
+  std::vector<std::vector<VisibleCell>> blockRecords(nblocks);
   std::vector<AssessStats> blockStats(nblocks);
   const bool ortho = view.Parallel();
   const double sx = view.ScaleXValue(), sy = view.ScaleYValue();
@@ -645,209 +521,104 @@ void Sampler::Assess(const TetMesh& mesh,
     stats.NonFinite += s.NonFinite;
     stats.Degenerate += s.Degenerate;
   }
-  this->Records.reserve(total);
+  this->Cells.reserve(total);
   for (auto& r : blockRecords)
   {
-    this->Records.insert(this->Records.end(), r.begin(), r.end());
+    this->Cells.insert(this->Cells.end(), r.begin(), r.end());
   }
-  stats.Visible = static_cast<int64_t>(this->Records.size());
-  this->Cells.reserve(this->Records.size());
+  stats.Visible = static_cast<int64_t>(this->Cells.size());
   double zmin = Inf, zmax = -Inf;
-  for (const auto& r : this->Records)
+  for (const auto& r : this->Cells)
   {
-    this->Cells.push_back(r.Id);
     zmin = std::min<double>(zmin, r.ZMin);
     zmax = std::max<double>(zmax, r.ZMax);
   }
-  if (!this->Records.empty())
+  if (!this->Cells.empty())
   {
     this->ZMin = zmin;
     this->ZMax = zmax;
   }
 }
 
-int64_t Sampler::EstimatedSamples(int64_t i, const DepthSampling& depth) const
-{
-  const CellRecord& r = this->Records[i];
-  const int64_t k0 = depth.FirstAtOrAfter(r.ZMin);
-  const int64_t k1 = depth.LastAtOrBefore(r.ZMax);
-  if (k1 < k0)
-  {
-    return 0;
-  }
-  return static_cast<int64_t>(r.X1 - r.X0 + 1) * (r.Y1 - r.Y0 + 1) * (k1 - k0 + 1);
-}
-
-// Cost of testing one pixel of a cell's bounding box against its faces, in samples.
-constexpr double PixelTestCost = 4.0;
-
-void Sampler::AddBlockSamples(const TetMesh& mesh,
-  const View& view,
-  const DepthSampling& depth,
-  int64_t i,
-  int block,
-  int stride,
-  int chunkDepth,
-  std::vector<double>& cost) const
-{
-  const CellRecord& r = this->Records[i];
-  TetSetup t;
-  if (depth.Count <= 0 || !t.Init(mesh, this->ViewPoints.data(), r.Id))
-  {
-    return;
-  }
-  const bool ortho = view.Parallel();
-  const int nx = (view.Width() + block - 1) / block;
-  stride = std::max(1, stride);
-  const double zlo = depth.Begin, zhi = depth.Begin + depth.Step * depth.Count;
-  // The rasterizer also visits every pixel of the bounding box once per depth chunk the cell
-  // spans (the face tests), whether the ray hits the cell or not.
-  const int64_t k0 = depth.FirstAtOrAfter(r.ZMin), k1 = depth.LastAtOrBefore(r.ZMax);
-  const int64_t K = std::max(1, chunkDepth);
-  const double chunks = k1 >= k0 ? static_cast<double>(k1 / K - k0 / K + 1) : 0.0;
-  // One ray at the centre of each stride x stride cell of the bounding box, standing for the
-  // pixels of that cell.
-  for (int cy0 = r.Y0; cy0 <= r.Y1; cy0 += stride)
-  {
-    const int cy1 = std::min(cy0 + stride - 1, r.Y1);
-    const int y = (cy0 + cy1) / 2;
-    const double b = view.RayB(y);
-    for (int cx0 = r.X0; cx0 <= r.X1; cx0 += stride)
-    {
-      const int cx1 = std::min(cx0 + stride - 1, r.X1);
-      const int x = (cx0 + cx1) / 2;
-      const double a = view.RayA(x);
-      const double pixels = static_cast<double>(cx1 - cx0 + 1) * (cy1 - cy0 + 1);
-      double z0 = zlo, z1 = zhi;
-      for (int f = 0; f < 4 && z0 < z1; ++f)
-      {
-        const double* n = t.N[f];
-        const double h0 = ortho ? n[0] * a + n[1] * b - t.D[f] : -t.D[f];
-        const double h1 = ortho ? n[2] : n[0] * a + n[1] * b + n[2];
-        if (h1 > 0)
-        {
-          z0 = std::max(z0, -h0 / h1);
-        }
-        else if (h1 < 0)
-        {
-          z1 = std::min(z1, -h0 / h1);
-        }
-        else if (h0 < 0)
-        {
-          z1 = z0;
-        }
-      }
-      double& slot = cost[static_cast<size_t>(y / block) * nx + x / block];
-      slot += PixelTestCost * chunks * pixels;
-      if (z1 > z0)
-      {
-        slot += (z1 - z0) / depth.Step * pixels;
-      }
-    }
-  }
-}
-
-void Sampler::Sample(const TetMesh& mesh,
+bool Sampler::Sample(const TetMesh& mesh,
   const View& view,
   const TransferFunction& tf,
   const DepthSampling& depth,
   const SamplerOptions& options,
   const ParallelFor& pfor,
   PartialImage& out,
-  SampleStats& stats)
+  SampleStats& stats,
+  std::string& error)
 {
   stats = SampleStats();
   out.Clear(view.Width(), view.Height());
   const Rect reg = this->Region;
-  if (this->Records.empty() || depth.Count <= 0 || !(depth.Step > 0) || reg.Empty() ||
+  const int T = TileEdge(options.TileSize);
+  const std::vector<uint8_t>* cellMask = options.CellMask;
+  if (cellMask && cellMask->size() != this->Cells.size())
+  {
+    error = "the cell mask has " + std::to_string(cellMask->size()) + " entries for " +
+      std::to_string(this->Cells.size()) + " visible cells";
+    return false;
+  }
+  const TileGrid blocks = MakeTileGrid(view.Width(), view.Height(), T);
+  const std::vector<uint8_t>* tileMask = options.TileMask;
+  if (tileMask &&
+    (tileMask->size() != static_cast<size_t>(blocks.Count()) || reg.X0 % T != 0 || reg.Y0 % T != 0))
+  {
+    error = "the tile mask has " + std::to_string(tileMask->size()) + " entries for " +
+      std::to_string(blocks.Count()) + " image blocks of " + std::to_string(T) +
+      " pixels, or the assessed region does not start on a block corner";
+    return false;
+  }
+  if (this->Cells.empty() || depth.Count <= 0 || !(depth.Step > 0) || reg.Empty() ||
     !view.IsValid())
   {
-    return;
+    return true;
   }
-  const int T = std::max(4, std::min(options.TileSize, 256));
   const int K = std::max(1, options.ChunkDepth);
   const int tilesX = (reg.X1 - reg.X0 + T - 1) / T;
   const int tilesY = (reg.Y1 - reg.Y0 + T - 1) / T;
   const int64_t chunks = (depth.Count + K - 1) / K;
   const int64_t nbins = static_cast<int64_t>(tilesX) * tilesY * chunks;
-  const int64_t nrec = static_cast<int64_t>(this->Records.size());
-
-  // --- Binning, parallel over cells: count, prefix sum, fill.
-  std::unique_ptr<std::atomic<int64_t>[]> counts(new std::atomic<int64_t>[nbins + 1]);
-  for (int64_t i = 0; i <= nbins; ++i)
-  {
-    counts[i].store(0, std::memory_order_relaxed);
-  }
-  struct Range
-  {
-    int tx0, tx1, ty0, ty1;
-    int64_t c0, c1;
-  };
-  const std::vector<uint8_t>* cellMask = options.CellMask;
-  if (cellMask && cellMask->size() != this->Records.size())
-  {
-    cellMask = nullptr; // a mask for another frame: ignore rather than read out of bounds
-  }
-  auto rangeOf = [&](const CellRecord& r, Range& g)
-  {
-    if (cellMask && !(*cellMask)[&r - this->Records.data()])
-    {
-      return false;
-    }
-    const int64_t k0 = depth.FirstAtOrAfter(r.ZMin);
-    const int64_t k1 = depth.LastAtOrBefore(r.ZMax);
-    if (k1 < k0)
-    {
-      return false;
-    }
-    g.c0 = k0 / K;
-    g.c1 = k1 / K;
-    g.tx0 = (r.X0 - reg.X0) / T;
-    g.tx1 = (r.X1 - reg.X0) / T;
-    g.ty0 = (r.Y0 - reg.Y0) / T;
-    g.ty1 = (r.Y1 - reg.Y0) / T;
-    return true;
-  };
+  const int64_t nrec = static_cast<int64_t>(this->Cells.size());
   auto binIndex = [&](int tx, int ty, int64_t c)
   { return (static_cast<int64_t>(ty) * tilesX + tx) * chunks + c; };
-  // Calls visit(bin, cell) for every bin a cell falls in, in parallel over cells.
-  auto forEachBin = [&](const std::function<void(int64_t, int64_t)>& visit)
-  {
-    pfor(nrec,
-      4096,
-      [&](int64_t b, int64_t e)
+
+  // --- Binning, parallel over cells: every (tile, depth chunk) brick lists its cells.
+  std::vector<int64_t> offsets;
+  std::vector<uint32_t> entries;
+  ParallelGroupBy<uint32_t>(
+    pfor,
+    nrec,
+    4096,
+    nbins,
+    [&](int64_t i, const auto& add)
+    {
+      const VisibleCell& r = this->Cells[i];
+      if (cellMask && !(*cellMask)[i])
       {
-        for (int64_t i = b; i < e; ++i)
+        return;
+      }
+      const int64_t k0 = depth.FirstAtOrAfter(r.ZMin);
+      const int64_t k1 = depth.LastAtOrBefore(r.ZMax);
+      if (k1 < k0)
+      {
+        return;
+      }
+      for (int ty = (r.Y0 - reg.Y0) / T; ty <= (r.Y1 - reg.Y0) / T; ++ty)
+      {
+        for (int tx = (r.X0 - reg.X0) / T; tx <= (r.X1 - reg.X0) / T; ++tx)
         {
-          Range g;
-          if (!rangeOf(this->Records[i], g))
+          for (int64_t c = k0 / K; c <= k1 / K; ++c)
           {
-            continue;
-          }
-          for (int ty = g.ty0; ty <= g.ty1; ++ty)
-          {
-            for (int tx = g.tx0; tx <= g.tx1; ++tx)
-            {
-              for (int64_t c = g.c0; c <= g.c1; ++c)
-              {
-                visit(binIndex(tx, ty, c), i);
-              }
-            }
+            add(binIndex(tx, ty, c), static_cast<uint32_t>(i));
           }
         }
-      });
-  };
-  forEachBin(
-    [&](int64_t bin, int64_t) { counts[bin + 1].fetch_add(1, std::memory_order_relaxed); });
-  std::vector<int64_t> offsets(nbins + 1, 0);
-  for (int64_t i = 0; i < nbins; ++i)
-  {
-    offsets[i + 1] = offsets[i] + counts[i + 1].load(std::memory_order_relaxed);
-    counts[i].store(offsets[i], std::memory_order_relaxed);
-  }
-  std::vector<uint32_t> entries(static_cast<size_t>(offsets[nbins]));
-  forEachBin([&](int64_t bin, int64_t cell)
-    { entries[counts[bin].fetch_add(1)] = static_cast<uint32_t>(cell); });
+      }
+    },
+    offsets,
+    entries);
 
   // --- Sampling and partial compositing, parallel over tiles.
   const int64_t ntiles = static_cast<int64_t>(tilesX) * tilesY;
@@ -858,14 +629,8 @@ void Sampler::Sample(const TetMesh& mesh,
     cellTouched[i].store(0, std::memory_order_relaxed);
   }
   ScratchPool pool;
-  const int blocksX = (view.Width() + T - 1) / T;
-  const std::vector<uint8_t>* tileMask = options.TileMask;
-  if (tileMask && (reg.X0 % T != 0 || reg.Y0 % T != 0))
-  {
-    tileMask = nullptr; // blocks only line up with tiles when the region is block aligned
-  }
   const float termination = options.TerminationOpacity;
-  const double* viewPts = this->ViewPoints.data();
+  const double* viewPts = this->Points.data();
 
   pfor(ntiles,
     1,
@@ -879,8 +644,7 @@ void Sampler::Sample(const TetMesh& mesh,
         {
           // The mask is over the image's blocks; this tile is block (bx, by).
           const int bx = (reg.X0 + tx * T) / T, by = (reg.Y0 + ty * T) / T;
-          const size_t b = static_cast<size_t>(by) * blocksX + bx;
-          if (b >= tileMask->size() || !(*tileMask)[b])
+          if (!(*tileMask)[static_cast<size_t>(by) * blocks.NX + bx])
           {
             continue;
           }
@@ -901,7 +665,6 @@ void Sampler::Sample(const TetMesh& mesh,
         ctx.TH = std::min(T, reg.Y1 - ctx.TY0);
         const int npix = ctx.TW * ctx.TH;
         scratch->Pixels.resize(npix);
-        scratch->Count.resize(npix + 1);
         int doneCount = 0;
         for (int j = 0; j < ctx.TH; ++j)
         {
@@ -954,7 +717,7 @@ void Sampler::Sample(const TetMesh& mesh,
           scratch->Segments.clear();
           for (int64_t e = offsets[bin]; e < offsets[bin + 1]; ++e)
           {
-            const CellRecord& r = this->Records[entries[e]];
+            const VisibleCell& r = this->Cells[entries[e]];
             TetSetup setup;
             if (!setup.Init(mesh, viewPts, r.Id))
             {
@@ -976,34 +739,28 @@ void Sampler::Sample(const TetMesh& mesh,
           auto& segs = scratch->Segments;
           scratch->Stats.Segments += static_cast<int64_t>(segs.size());
           // Order the segments by pixel (counting sort), then by depth within a pixel.
-          std::fill(scratch->Count.begin(), scratch->Count.end(), 0);
-          for (const Segment& s : segs)
-          {
-            ++scratch->Count[s.Pixel + 1];
-          }
-          for (int p = 0; p < npix; ++p)
-          {
-            scratch->Count[p + 1] += scratch->Count[p];
-          }
-          scratch->Sorted.resize(segs.size());
-          {
-            std::vector<int32_t>& cur = scratch->Count;
-            for (const Segment& s : segs)
+          GroupBy<Segment>(
+            npix,
+            [&](const auto& add)
             {
-              scratch->Sorted[cur[s.Pixel]++] = s;
-            }
-            // cur[p] now holds the end of pixel p's range; the start is cur[p-1].
-          }
+              for (const Segment& s : segs)
+              {
+                add(s.Pixel, s);
+              }
+            },
+            scratch->Offsets,
+            scratch->Sorted,
+            scratch->Cursor);
           for (int p = 0; p < npix; ++p)
           {
-            const int32_t b = p == 0 ? 0 : scratch->Count[p - 1];
-            const int32_t e = scratch->Count[p];
+            const int64_t b = scratch->Offsets[p];
+            const int64_t e = scratch->Offsets[p + 1];
             if (b == e)
             {
               continue;
             }
             Segment* list = scratch->Sorted.data() + b;
-            const int32_t n = e - b;
+            const int32_t n = static_cast<int32_t>(e - b);
             for (int32_t i = 1; i < n; ++i)
             {
               const Segment s = list[i];
@@ -1060,38 +817,23 @@ void Sampler::Sample(const TetMesh& mesh,
       pool.Put(scratch);
     });
 
-  // --- Gather the partials per pixel.
-  for (const auto& list : tileOut)
-  {
-    for (const TilePartial& tp : list)
+  // --- Gather the partials per pixel (a tile lists a pixel's partials in depth order).
+  std::vector<int64_t> cursor;
+  GroupBy<Partial>(
+    static_cast<int64_t>(view.Width()) * view.Height(),
+    [&](const auto& add)
     {
-      ++out.Offsets[tp.Pixel + 1];
-    }
-  }
-  for (size_t i = 1; i < out.Offsets.size(); ++i)
-  {
-    out.Offsets[i] += out.Offsets[i - 1];
-  }
-  out.Partials.resize(static_cast<size_t>(out.Offsets.back()));
-  // Each pixel belongs to one tile, and a tile lists a pixel's partials in depth order.
-  pfor(ntiles,
-    1,
-    [&](int64_t tb, int64_t te)
-    {
-      for (int64_t tile = tb; tile < te; ++tile)
+      for (const auto& list : tileOut)
       {
-        for (const TilePartial& tp : tileOut[tile])
+        for (const TilePartial& tp : list)
         {
-          out.Partials[out.Offsets[tp.Pixel]++] = tp.P;
+          add(tp.Pixel, tp.P);
         }
       }
-    });
-  // Offsets were advanced to the ends; shift back.
-  for (size_t i = out.Offsets.size() - 1; i > 0; --i)
-  {
-    out.Offsets[i] = out.Offsets[i - 1];
-  }
-  out.Offsets[0] = 0;
+    },
+    out.Offsets,
+    out.Partials,
+    cursor);
 
   for (const auto& s : pool.All)
   {
@@ -1107,6 +849,7 @@ void Sampler::Sample(const TetMesh& mesh,
   {
     stats.CellsSampled += cellTouched[i].load(std::memory_order_relaxed);
   }
+  return true;
 }
 
 } // namespace hvr

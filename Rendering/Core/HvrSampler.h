@@ -28,6 +28,7 @@
 #include "HvrView.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hvr
@@ -48,11 +49,12 @@ struct SamplerOptions
   int ChunkDepth = 128; ///< samples per depth chunk
   /// Optional W x H view depths beyond which a ray takes no sample (opaque geometry).
   const float* DepthLimit = nullptr;
-  /// Optional, one byte per visible cell of the last Assess() (VisibleCells() order): only
+  /// Optional, one byte per visible cell of the last Assess() (Visible() order): only
   /// cells with a non-zero byte are sampled (the small cells of the hybrid scheme).
   const std::vector<uint8_t>* CellMask = nullptr;
   /// Optional, one byte per TileSize block of the image (row-major over the whole image):
-  /// only blocks with a non-zero byte are sampled (the tiles this rank owns).
+  /// only blocks with a non-zero byte are sampled (the tiles this rank owns). The region of
+  /// the last Assess() must then start on a block corner.
   const std::vector<uint8_t>* TileMask = nullptr;
 };
 
@@ -88,6 +90,14 @@ struct PartialImage
   void Clear(int w, int h);
 };
 
+/// A cell that survived the assessment: its screen bounds and depth range.
+struct VisibleCell
+{
+  int64_t Id;             ///< tetrahedron of the mesh
+  float ZMin, ZMax;       ///< view-depth range, rounded outwards
+  int32_t X0, Y0, X1, Y1; ///< inclusive pixel bounds, clipped to the region
+};
+
 class Sampler
 {
 public:
@@ -103,55 +113,27 @@ public:
   double DepthMin() const { return this->ZMin; }
   double DepthMax() const { return this->ZMax; }
 
-  /// Sample the visible cells with the given depth sampling into partials.
-  void Sample(const TetMesh& mesh,
+  /// Sample the visible cells with the given depth sampling into partials. Returns false
+  /// (with a message, sampling nothing) if the options' masks do not fit this frame.
+  bool Sample(const TetMesh& mesh,
     const View& view,
     const TransferFunction& tf,
     const DepthSampling& depth,
     const SamplerOptions& options,
     const ParallelFor& pfor,
     PartialImage& out,
-    SampleStats& stats);
+    SampleStats& stats,
+    std::string& error);
 
-  /// Visible cell ids from the last Assess().
-  const std::vector<int64_t>& VisibleCells() const { return this->Cells; }
+  /// The visible cells of the last Assess(), in mesh order.
+  const std::vector<VisibleCell>& Visible() const { return this->Cells; }
 
-  /// Inclusive pixel bounds (clipped to the region) of visible cell i.
-  void CellBounds(int64_t i, int& x0, int& y0, int& x1, int& y1) const
-  {
-    const CellRecord& r = this->Records[i];
-    x0 = r.X0;
-    y0 = r.Y0;
-    x1 = r.X1;
-    y1 = r.Y1;
-  }
-
-  /// Samples a visible cell would cover per ray-and-depth footprint estimate: screen
-  /// bounding-box pixels x depth samples (used to classify small/large cells).
-  int64_t EstimatedSamples(int64_t visibleIndex, const DepthSampling& depth) const;
-
-  /// Adds to cost[b] (one entry per `block`-pixel image block, row-major) an estimate of the
-  /// samples visible cell i takes in block b, from one ray per `stride` x `stride` pixels
-  /// clipped by the cell's faces (no exact tests: an estimate for load balancing).
-  void AddBlockSamples(const TetMesh& mesh,
-    const View& view,
-    const DepthSampling& depth,
-    int64_t visibleIndex,
-    int block,
-    int stride,
-    int chunkDepth,
-    std::vector<double>& cost) const;
+  /// View-space coordinates of the mesh points (3 per point) of the last Assess().
+  const double* ViewPoints() const { return this->Points.data(); }
 
 private:
-  struct CellRecord
-  {
-    int64_t Id;
-    float ZMin, ZMax;
-    int32_t X0, Y0, X1, Y1; // inclusive pixel bounds, clipped to the region
-  };
-  std::vector<CellRecord> Records;
-  std::vector<int64_t> Cells;
-  std::vector<double> ViewPoints;
+  std::vector<VisibleCell> Cells;
+  std::vector<double> Points;
   Rect Region;
   double ZMin = 1, ZMax = 0;
 };

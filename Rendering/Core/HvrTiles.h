@@ -8,10 +8,17 @@
 
 #include "HvrSampler.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace hvr
 {
+/// The tile edge (pixels) the sampler and the tile assignment use for a requested size.
+inline int TileEdge(int requested)
+{
+  return std::max(4, std::min(requested, 256));
+}
+
 struct TileGrid
 {
   int Width = 0, Height = 0, Block = 32;
@@ -36,6 +43,13 @@ struct TileGrid
     return r;
   }
 };
+
+inline TileGrid MakeTileGrid(int width, int height, int block)
+{
+  TileGrid g;
+  g.Set(width, height, block);
+  return g;
+}
 
 /// Owner rank of every block: contiguous runs of the serpentine order with balanced cost.
 /// Each block also costs its area times `areaWeight` (so empty regions still spread).

@@ -171,4 +171,17 @@ int64_t DepthSampling::LastAtOrBefore(double z) const
   return std::min<int64_t>(k, this->Count - 1);
 }
 
+DepthSampling MakeDepthSampling(double zmin, double zmax, int samplesPerRay)
+{
+  DepthSampling ds;
+  if (!(zmax > zmin) || samplesPerRay <= 0)
+  {
+    ds.Count = 0;
+    return ds;
+  }
+  ds.Begin = zmin;
+  ds.Count = samplesPerRay;
+  ds.Step = (zmax - zmin) / samplesPerRay;
+  return ds;
+}
 } // namespace hvr

@@ -92,6 +92,9 @@ struct DepthSampling
   int64_t LastAtOrBefore(double z) const;
 };
 
+/// The sampling of the visible depth range [zmin, zmax] (no samples if zmin >= zmax).
+DepthSampling MakeDepthSampling(double zmin, double zmax, int samplesPerRay);
+
 } // namespace hvr
 
 #endif

@@ -1,7 +1,7 @@
 // The distributed scheme on in-process ranks (threads): same picture as one process, for
 // both modes, several rank counts, spatial and random splits, seams on sample positions,
 // empty pieces, a rank with everything culled, and malformed messages.
-#include "HvrDistributed.h"
+#include "HvrFrame.h"
 #include "HvrTestUtil.h"
 #include "HvrThreadComm.h"
 
@@ -105,6 +105,7 @@ struct RunResult
   std::vector<float> Image;
   double Samples = 0;
   double LoadImbalance = 0;
+  int64_t Overlaps = 0;
   bool Ok = true;
   std::vector<std::string> Errors;
 };
@@ -113,18 +114,19 @@ RunResult Distributed(const std::vector<OwnedMesh>& pieces,
   const hvr::View& view,
   const hvr::TransferFunction& tf,
   const hvr::SamplerOptions& so,
-  hvr::DistributedOptions dopt,
+  hvr::FrameOptions dopt,
   const std::function<void(int, int, std::vector<uint8_t>&)>& corrupt = nullptr)
 {
   RunResult run;
   const int n = static_cast<int>(pieces.size());
-  std::vector<hvr::DistributedResult> res(n);
+  std::vector<hvr::FrameResult> res(n);
+  dopt.Sampling = so;
   hvrtest::RunRanks(
     n,
     [&](int rank, hvrtest::ThreadComm& comm)
     {
-      hvr::RenderDistributed(
-        pieces[rank].View(), view, tf, so, dopt, comm, hvr::SequentialFor(), res[rank]);
+      hvr::Frame frame;
+      frame.Render(pieces[rank].View(), view, tf, dopt, comm, hvr::SequentialFor(), res[rank]);
     },
     corrupt);
   run.Image = res[0].RGBA;
@@ -133,11 +135,9 @@ RunResult Distributed(const std::vector<OwnedMesh>& pieces,
     run.Ok = run.Ok && res[r].Ok;
     run.Errors.push_back(res[r].Error);
   }
-  for (const auto& s : res[0].PerRank)
-  {
-    run.Samples += s.Samples;
-  }
-  run.LoadImbalance = res[0].LoadImbalance;
+  run.Samples = static_cast<double>(res[0].Stats.Totals().Sampling.Samples);
+  run.LoadImbalance = res[0].Stats.LoadImbalance;
+  run.Overlaps = res[0].Stats.Totals().OverlappingPartials;
   return run;
 }
 
@@ -217,11 +217,12 @@ TEST(Distributed, SamePictureAsOneProcess)
             {
               continue;
             }
-            hvr::DistributedOptions d;
+            hvr::FrameOptions d;
             d.Mode = mode;
             d.Threshold = threshold;
             const RunResult run = Distributed(pieces, view, tf, so, d);
             ASSERT_TRUE(run.Ok) << run.Errors[0];
+            EXPECT_EQ(run.Overlaps, 0);
             const double diff = MaxDiff(run.Image, serial.RGBA);
             worst = std::max(worst, diff);
             EXPECT_LE(diff, 2.0 / 255) << cam.first << " n=" << n << " random=" << randomSplit
@@ -268,11 +269,12 @@ TEST(Distributed, SeamsOnSamplePositionsAreTakenExactlyOnce)
     }
     for (double threshold : { -1.0, 0.0 })
     {
-      hvr::DistributedOptions d;
+      hvr::FrameOptions d;
       d.Threshold = threshold;
       const RunResult run = Distributed(pieces, view, tf, so, d);
       ASSERT_TRUE(run.Ok) << run.Errors[0];
       EXPECT_EQ(run.Samples, 98.0 * 98 * 98) << "n=" << n << " T=" << threshold;
+      EXPECT_EQ(run.Overlaps, 0);
     }
   }
 }
@@ -298,7 +300,7 @@ TEST(Distributed, EmptyPiecesAndAllCulledRanksDoNotDeadlock)
   const std::vector<OwnedMesh> pieces = { OwnedMesh(), mesh, OwnedMesh(), away };
   for (auto mode : { hvr::Mode::ObjectOrder, hvr::Mode::Hybrid })
   {
-    hvr::DistributedOptions d;
+    hvr::FrameOptions d;
     d.Mode = mode;
     const RunResult run = Distributed(pieces, view, tf, so, d);
     ASSERT_TRUE(run.Ok) << run.Errors[0];
@@ -329,7 +331,7 @@ TEST(Distributed, MalformedMessagesFailTheFrameEverywhere)
     pieces.push_back(Piece(
       mesh, [&](size_t t) { return static_cast<int>(t % 3) == r; }, r));
   }
-  hvr::DistributedOptions d;
+  hvr::FrameOptions d;
   d.Threshold = 0; // everything large: large-cell and partial messages both travel
   const std::vector<std::pair<std::string, std::function<void(std::vector<uint8_t>&)>>> damage = {
     { "truncated", [](std::vector<uint8_t>& b) { b.resize(b.size() / 2); } },

@@ -71,15 +71,16 @@ TEST(Sampler, EverySampleOfAnAlignedHexBlockIsTakenExactlyOnce)
       ASSERT_TRUE(
         hvr::RenderFrame(mesh.View(), view, tf, NoTermination(98), hvr::ThreadFor(threads), res));
       const auto& st = res.Stats;
+      const hvr::RankStatistics counts = st.Totals();
       // The sampled depth range is the block's: [2, 2 + 196/128], 98 samples of 1/64.
       EXPECT_EQ(st.Depth.Begin, 2.0);
       EXPECT_EQ(st.Depth.Step, 1.0 / 64);
       // Pixel centres inside: odd multiples of 1/128 in (-98/128, 98/128): 98 per axis.
-      EXPECT_EQ(st.Sampling.Samples, 98LL * 98 * 98) << "shuffle " << shuffle;
-      EXPECT_GT(st.Sampling.ExactTests, 0); // the degenerate cases did go through them
-      EXPECT_EQ(st.Compositing.Overlaps, 0);
-      EXPECT_EQ(st.Cells.Total, 64 * 12);
-      EXPECT_EQ(st.Cells.Invalid, 0);
+      EXPECT_EQ(counts.Sampling.Samples, 98LL * 98 * 98) << "shuffle " << shuffle;
+      EXPECT_GT(counts.Sampling.ExactTests, 0); // the degenerate cases did go through them
+      EXPECT_EQ(counts.OverlappingPartials, 0);
+      EXPECT_EQ(counts.Cells.Total, 64 * 12);
+      EXPECT_EQ(counts.Cells.Invalid, 0);
     }
   }
 }
@@ -321,7 +322,7 @@ TEST(Sampler, CullingCountsFrustumOpacityAndInvalidCells)
   ASSERT_TRUE(view.Set(cam, 64, 64));
   hvr::FrameResult res;
   ASSERT_TRUE(hvr::RenderFrame(m.View(), view, tf, NoTermination(100), hvr::SequentialFor(), res));
-  const auto& c = res.Stats.Cells;
+  const auto& c = res.Stats.Totals().Cells;
   EXPECT_EQ(c.Total, 6);
   EXPECT_EQ(c.CulledFrustum, 1);
   EXPECT_EQ(c.CulledOpacity, 1);
@@ -330,8 +331,8 @@ TEST(Sampler, CullingCountsFrustumOpacityAndInvalidCells)
   EXPECT_EQ(c.NonFinite, 1);
   EXPECT_EQ(c.Invalid, 3);
   EXPECT_EQ(c.Visible, 1);
-  EXPECT_EQ(res.Stats.Sampling.CellsSampled, 1);
-  EXPECT_GT(res.Stats.Sampling.Samples, 0);
+  EXPECT_EQ(res.Stats.Totals().Sampling.CellsSampled, 1);
+  EXPECT_GT(res.Stats.Totals().Sampling.Samples, 0);
 }
 
 TEST(Sampler, EarlyTerminationAndDepthLimit)
@@ -345,15 +346,15 @@ TEST(Sampler, EarlyTerminationAndDepthLimit)
   ASSERT_TRUE(hvr::RenderFrame(mesh.View(), view, tf, o, hvr::SequentialFor(), full));
   o.TerminationOpacity = 0.99f;
   ASSERT_TRUE(hvr::RenderFrame(mesh.View(), view, tf, o, hvr::SequentialFor(), ert));
-  EXPECT_LT(ert.Stats.Sampling.Samples, full.Stats.Sampling.Samples / 4);
-  EXPECT_EQ(ert.Stats.Sampling.TerminatedRays, 98 * 98);
+  EXPECT_LT(ert.Stats.Totals().Sampling.Samples, full.Stats.Totals().Sampling.Samples / 4);
+  EXPECT_EQ(ert.Stats.Totals().Sampling.TerminatedRays, 98 * 98);
   // Opaque geometry at view depth 2.25: only samples with depth <= 2.25 (16 of them).
   std::vector<float> limit(128 * 128, 2.25f);
   o = NoTermination(98);
   o.DepthLimit = limit.data();
   ASSERT_TRUE(
     hvr::RenderFrame(mesh.View(), view, ConstantTF(0.1f, 1.f), o, hvr::SequentialFor(), limited));
-  EXPECT_EQ(limited.Stats.Sampling.Samples, 98LL * 98 * 16);
+  EXPECT_EQ(limited.Stats.Totals().Sampling.Samples, 98LL * 98 * 16);
 }
 
 TEST(Sampler, SampleStorageDoesNotGrowWithSamplesPerRay)
@@ -372,8 +373,9 @@ TEST(Sampler, SampleStorageDoesNotGrowWithSamplesPerRay)
   {
     hvr::FrameResult res;
     ASSERT_TRUE(
-      hvr::RenderFrame(mesh.View(), view, tf, NoTermination(S), hvr::SequentialFor(), res));
-    bytes[i++] = res.Stats.Sampling.PeakSampleBytes;
+      hvr::RenderFrame(mesh.View(), view, tf, NoTermination(S), hvr::SequentialFor(), res))
+      << res.Error;
+    bytes[i++] = res.Stats.Totals().Sampling.PeakSampleBytes;
   }
   // Bounded by the brick size (tile^2 x chunk depth segments), not by S.
   const int64_t bound = 2LL * 32 * 32 * 128 * 20 + 32 * 32 * 64;
@@ -390,7 +392,7 @@ TEST(Sampler, EmptyMeshAndZeroSizeImage)
   hvr::FrameResult res;
   ASSERT_TRUE(hvr::RenderFrame(
     m.View(), view, ConstantTF(1, 1), NoTermination(10), hvr::SequentialFor(), res));
-  EXPECT_EQ(res.Stats.Sampling.Samples, 0);
+  EXPECT_EQ(res.Stats.Totals().Sampling.Samples, 0);
   ASSERT_EQ(res.RGBA.size(), 8u * 8 * 4);
   for (float v : res.RGBA)
   {

@@ -10,6 +10,7 @@ import sys
 from vtkmodules.vtkCommonCore import vtkFloatArray
 from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+from vtkmodules.vtkFiltersParallel import vtkExtractUnstructuredGridPiece
 from vtkmodules.vtkIOLegacy import vtkUnstructuredGridWriter
 from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridWriter
@@ -42,9 +43,13 @@ w.SetFileName(os.path.join(out, "mesh.vtu"))
 w.SetInputData(ug)
 w.SetDataModeToBinary()
 assert w.Write() == 1
+# Two disjoint pieces (the writer asks its input for piece 0 and 1; a grid given directly
+# would be written whole into both, every cell twice).
+pieces = vtkExtractUnstructuredGridPiece()
+pieces.SetInputData(ug)
 pw = vtkXMLPUnstructuredGridWriter()
 pw.SetFileName(os.path.join(out, "mesh.pvtu"))
-pw.SetInputData(ug)
+pw.SetInputConnection(pieces.GetOutputPort())
 pw.SetNumberOfPieces(2)
 pw.SetStartPiece(0)
 pw.SetEndPiece(1)

@@ -1,0 +1,289 @@
+#include "HvrInputMesh.h"
+
+#include "vtkCellTypes.h"
+#include "vtkDataArray.h"
+#include "vtkIdList.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObject.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridBase.h"
+
+#include "HvrTetrahedralize.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+namespace
+{
+double Now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string ArrayName(vtkDataArray* a)
+{
+  return a && a->GetName() ? a->GetName() : "(unnamed)";
+}
+} // namespace
+
+hvr::TetMesh HvrInputMesh::Mesh() const
+{
+  return hvr::MakeTetMesh(this->Points, this->Tets, this->Scalars, this->CellScalars);
+}
+
+bool HvrInputMesh::ScalarRange(double range[2]) const
+{
+  range[0] = this->Range[0];
+  range[1] = this->Range[1];
+  return this->Valid && this->HasRange;
+}
+
+bool HvrInputMesh::Changed(vtkUnstructuredGridBase* input,
+  vtkDataArray* scalars,
+  int cellFlag,
+  const double matrix[16]) const
+{
+  return !this->Built || this->Input != input || this->InputTime != input->GetMTime() ||
+    this->ScalarArray != scalars || (scalars && this->ScalarTime != scalars->GetMTime()) ||
+    this->CellFlag != cellFlag || !std::equal(matrix, matrix + 16, this->Matrix);
+}
+
+void HvrInputMesh::Clear()
+{
+  this->Points.clear();
+  this->Tets.clear();
+  this->Scalars.clear();
+  this->HasRange = false;
+}
+
+bool HvrInputMesh::Update(vtkObject* owner,
+  vtkUnstructuredGridBase* input,
+  vtkDataArray* scalars,
+  int cellFlag,
+  vtkMatrix4x4* matrix,
+  const char* arrayName)
+{
+  this->Seconds = 0;
+  if (!input)
+  {
+    this->Clear();
+    this->Built = false;
+    this->Valid = false;
+    return false;
+  }
+  double m[16];
+  vtkMatrix4x4::DeepCopy(m, matrix);
+  if (!this->Changed(input, scalars, cellFlag, m))
+  {
+    return this->Valid;
+  }
+  const double t0 = Now();
+  this->Built = true;
+  this->Valid = false;
+  this->Input = input;
+  this->InputTime = input->GetMTime();
+  this->ScalarArray = scalars;
+  this->ScalarTime = scalars ? scalars->GetMTime() : 0;
+  this->CellFlag = cellFlag;
+  std::copy(m, m + 16, this->Matrix);
+  this->Clear();
+  if (input->GetNumberOfCells() == 0)
+  {
+    this->Valid = true; // an empty piece (common on some ranks) is valid even without arrays
+  }
+  else if (!scalars)
+  {
+    vtkErrorWithObjectMacro(owner,
+      "No scalars to render: the input has no "
+        << (arrayName && *arrayName ? std::string("array '") + arrayName + "'"
+                                    : std::string("active scalars"))
+        << " in the requested point or cell data.");
+  }
+  else if (scalars->GetNumberOfComponents() != 1)
+  {
+    vtkErrorWithObjectMacro(owner,
+      "Only single-component scalars can be rendered; array '"
+        << ArrayName(scalars) << "' has " << scalars->GetNumberOfComponents() << " components.");
+  }
+  else
+  {
+    this->CellScalars = cellFlag == 1;
+    this->Build(owner, input, scalars);
+  }
+  if (!this->Valid)
+  {
+    this->Clear();
+  }
+  this->Seconds = Now() - t0;
+  return this->Valid;
+}
+
+namespace
+{
+struct SplitCounts
+{
+  int64_t LowDim = 0, Unsupported = 0, BadIds = 0, Malformed = 0;
+  int FirstUnsupported = -1;
+};
+
+// Splits every 3D cell into tetrahedra (appended to tets), counting what it cannot use; with
+// cell scalars, appends each cell's scalar once per tetrahedron it made.
+void SplitCells(vtkUnstructuredGridBase* input,
+  vtkDataArray* cellScalars,
+  hvr::Tetrahedralizer& split,
+  std::vector<int64_t>& tets,
+  std::vector<float>& tetScalars,
+  SplitCounts& counts)
+{
+  const vtkIdType npts = input->GetNumberOfPoints();
+  const vtkIdType ncells = input->GetNumberOfCells();
+  tets.reserve(4 * static_cast<size_t>(ncells));
+  vtkNew<vtkIdList> ids;
+  vtkUnstructuredGrid* ug = vtkUnstructuredGrid::SafeDownCast(input);
+  int64_t corner[8];
+  for (vtkIdType c = 0; c < ncells; ++c)
+  {
+    const int type = ug ? ug->GetCellType(c) : input->GetCellType(c);
+    vtkIdType n;
+    const vtkIdType* pts;
+    if (ug)
+    {
+      ug->GetCellPoints(c, n, pts);
+    }
+    else
+    {
+      input->GetCellPoints(c, ids);
+      n = ids->GetNumberOfIds();
+      pts = ids->GetPointer(0);
+    }
+    const int need = hvr::CornerCount(type);
+    if (need == 0)
+    {
+      if (vtkCellTypes::GetDimension(static_cast<unsigned char>(type)) < 3)
+      {
+        ++counts.LowDim;
+      }
+      else
+      {
+        ++counts.Unsupported;
+        counts.FirstUnsupported = counts.FirstUnsupported < 0 ? type : counts.FirstUnsupported;
+      }
+      continue;
+    }
+    if (n != need)
+    {
+      ++counts.Malformed;
+      continue;
+    }
+    bool ok = true;
+    for (int i = 0; i < need; ++i)
+    {
+      corner[i] = pts[i];
+      ok = ok && pts[i] >= 0 && pts[i] < npts;
+    }
+    if (!ok)
+    {
+      ++counts.BadIds;
+      continue;
+    }
+    const int made = split.Split(type, corner, tets);
+    if (cellScalars)
+    {
+      tetScalars.insert(
+        tetScalars.end(), made, static_cast<float>(cellScalars->GetComponent(c, 0)));
+    }
+  }
+}
+
+void WarnAboutSkippedCells(vtkObject* owner, const SplitCounts& counts)
+{
+  if (counts.LowDim)
+  {
+    vtkWarningWithObjectMacro(
+      owner, "Ignored " << counts.LowDim << " cells of dimension lower than 3.");
+  }
+  if (counts.Unsupported)
+  {
+    vtkWarningWithObjectMacro(owner,
+      "Skipped " << counts.Unsupported << " 3D cells of unsupported types (first: "
+                 << vtkCellTypes::GetClassNameFromTypeId(counts.FirstUnsupported)
+                 << "); supported are tetra, hexahedron, voxel, wedge, pyramid.");
+  }
+  if (counts.BadIds || counts.Malformed)
+  {
+    vtkWarningWithObjectMacro(owner,
+      "Skipped " << counts.BadIds << " cells with point ids out of range and " << counts.Malformed
+                 << " cells with a wrong number of points.");
+  }
+}
+} // namespace
+
+void HvrInputMesh::Build(vtkObject* owner, vtkUnstructuredGridBase* input, vtkDataArray* scalars)
+{
+  const vtkIdType npts = input->GetNumberOfPoints();
+  const vtkIdType ncells = input->GetNumberOfCells();
+  if (scalars->GetNumberOfTuples() < (this->CellScalars ? ncells : npts))
+  {
+    vtkErrorWithObjectMacro(owner,
+      "Scalar array '" << ArrayName(scalars) << "' has fewer tuples than the input has "
+                       << (this->CellScalars ? "cells." : "points."));
+    return;
+  }
+  this->Points.resize(3 * static_cast<size_t>(npts));
+  for (vtkIdType i = 0; i < npts; ++i)
+  {
+    input->GetPoint(i, &this->Points[3 * i]);
+  }
+  if (!this->CellScalars)
+  {
+    this->Scalars.resize(npts);
+    for (vtkIdType i = 0; i < npts; ++i)
+    {
+      this->Scalars[i] = static_cast<float>(scalars->GetComponent(i, 0));
+    }
+  }
+  hvr::Tetrahedralizer split(
+    this->Points.data(), npts, this->CellScalars ? nullptr : this->Scalars.data());
+  SplitCounts counts;
+  SplitCells(
+    input, this->CellScalars ? scalars : nullptr, split, this->Tets, this->Scalars, counts);
+  this->Points.insert(this->Points.end(), split.ExtraPoints.begin(), split.ExtraPoints.end());
+  if (!this->CellScalars)
+  {
+    this->Scalars.insert(this->Scalars.end(), split.ExtraScalars.begin(), split.ExtraScalars.end());
+  }
+  // Data -> world coordinates.
+  static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  if (!std::equal(this->Matrix, this->Matrix + 16, identity))
+  {
+    const size_t n = this->Points.size() / 3;
+    for (size_t i = 0; i < n; ++i)
+    {
+      double p[4] = { this->Points[3 * i], this->Points[3 * i + 1], this->Points[3 * i + 2], 1.0 };
+      vtkMatrix4x4::MultiplyPoint(this->Matrix, p, p);
+      const double w = p[3] != 0 ? p[3] : 1.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        this->Points[3 * i + k] = p[k] / w;
+      }
+    }
+  }
+  // Finite scalar range for the transfer-function tables.
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  for (const float v : this->Scalars)
+  {
+    if (std::isfinite(v))
+    {
+      lo = std::min<double>(lo, v);
+      hi = std::max<double>(hi, v);
+    }
+  }
+  this->HasRange = lo <= hi;
+  this->Range[0] = this->HasRange ? lo : 0.0;
+  this->Range[1] = this->HasRange ? hi : 1.0;
+  WarnAboutSkippedCells(owner, counts);
+  this->Valid = true;
+}
