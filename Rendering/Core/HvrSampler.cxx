@@ -272,38 +272,41 @@ void RasterizeCell(const BrickContext& ctx,
           static_cast<float>(s0),
           static_cast<float>(slope) });
       };
-      int64_t first = kpLo, last;
-      if (ksLo <= ksHi)
+      // Samples in [ksLo, ksHi] are surely inside; the others of [kpLo, kpHi] are decided one
+      // by one. They need not form an interval: a ray (nearly) inside a face plane has sample
+      // points that rounding puts on either side of it, so the cells sharing the face take
+      // alternate samples (measured: perspective rays in planes through the eye).
+      int64_t run = -1; // first sample of the run of inside samples being built
+      auto decide = [&](int64_t k, bool inside)
       {
-        first = ksLo;
-        while (first - 1 >= kpLo && exact(first - 1))
+        if (inside && run < 0)
         {
-          --first;
+          run = k;
         }
-        last = ksHi;
-        while (last + 1 <= kpHi && exact(last + 1))
+        else if (!inside && run >= 0)
         {
-          ++last;
+          emit(run, k - 1);
+          run = -1;
+        }
+      };
+      const bool sure = ksLo <= ksHi;
+      const int64_t edge0 = sure ? ksLo - 1 : kpHi;
+      for (int64_t k = kpLo; k <= edge0; ++k)
+      {
+        decide(k, exact(k));
+      }
+      if (sure)
+      {
+        decide(ksLo, true);
+        for (int64_t k = ksHi + 1; k <= kpHi; ++k)
+        {
+          decide(k, exact(k));
         }
       }
-      else
+      if (run >= 0)
       {
-        // No sample is sure: the inside samples (an interval) are found by testing.
-        while (first <= kpHi && !exact(first))
-        {
-          ++first;
-        }
-        if (first > kpHi)
-        {
-          continue;
-        }
-        last = kpHi;
-        while (last > first && !exact(last))
-        {
-          --last;
-        }
+        emit(run, kpHi);
       }
-      emit(first, last);
     }
   }
 }

@@ -85,6 +85,63 @@ TEST(Sampler, EverySampleOfAnAlignedHexBlockIsTakenExactlyOnce)
   }
 }
 
+TEST(Sampler, SamplesOnFacePlanesThroughTheEyeAreTakenExactlyOnce)
+{
+  // Perspective rays that lie in internal face planes through the eye (the hexahedra's
+  // diagonal planes): rounding puts their sample points on either side of the
+  // plane, so the two cells sharing the face take alternate samples. Every sample inside the
+  // block must still be taken exactly once: the count equals an independent count of the
+  // sample points inside the box, and no two partials of a pixel overlap.
+  const double lo[3] = { -0.5, -0.5, 1.5 }, hi[3] = { 0.5, 0.5, 2.5 };
+  const auto mesh = hvrtest::HexBlock(4, lo, hi, [](double, double, double) { return 0.5; });
+  hvr::Camera cam;
+  cam.Position[2] = 0;
+  cam.FocalPoint[2] = 1;
+  cam.ViewAngle = 30;
+  hvr::View view;
+  ASSERT_TRUE(view.Set(cam, 96, 96));
+  const int S = 16000; // measured: rays near (92, 3) in a diagonal plane took samples twice
+  hvr::FrameResult res;
+  ASSERT_TRUE(hvr::RenderFrame(
+    mesh.View(), view, ConstantTF(0.01f, 1.f), NoTermination(S), hvr::SequentialFor(), res))
+    << res.Error;
+  const hvr::DepthSampling& ds = res.Stats.Depth;
+  int64_t inside = 0;
+  for (int py = 0; py < 96; ++py)
+  {
+    for (int px = 0; px < 96; ++px)
+    {
+      for (int k = 0; k < ds.Count; ++k)
+      {
+        const double z = ds.Depth(k), x = view.RayA(px) * z, y = view.RayB(py) * z;
+        inside += x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2];
+      }
+    }
+  }
+  EXPECT_EQ(res.Stats.Totals().Sampling.Samples, inside);
+  EXPECT_EQ(res.Stats.Totals().OverlappingPartials, 0);
+}
+
+TEST(Sampler, DuplicateCellsAreRenderedAndReported)
+{
+  // A mesh with every cell twice (e.g. a .pvtu whose pieces each hold the whole grid) is not
+  // conforming: the picture is still made, and the overlap is counted for a warning.
+  auto mesh = AlignedBlock(false);
+  const size_t n = mesh.Tets.size();
+  for (size_t i = 0; i < n; ++i)
+  {
+    mesh.Tets.push_back(mesh.Tets[i]);
+  }
+  hvr::View view;
+  ASSERT_TRUE(view.Set(AxisCamera(), 128, 128));
+  hvr::FrameResult res;
+  ASSERT_TRUE(hvr::RenderFrame(
+    mesh.View(), view, ConstantTF(0.5f, 1.f), NoTermination(98), hvr::SequentialFor(), res))
+    << res.Error;
+  EXPECT_GE(res.Stats.Totals().OverlappingPartials, 98 * 98);
+  EXPECT_EQ(res.Stats.Totals().Sampling.Samples, 2LL * 98 * 98 * 98);
+}
+
 TEST(Sampler, OrthographicBlockMatchesBeerLambert)
 {
   const auto mesh = AlignedBlock(false);
