@@ -6,6 +6,7 @@ set(_hvr_vtk_tests
   TestRegressionImages
   TestOpaqueGeometry
   TestBadInput
+  TestVTKIntegratorConventions
   TestThreads)
 set(_hvr_test_sources)
 foreach (_t IN LISTS _hvr_vtk_tests)
