@@ -13,7 +13,9 @@ readers cannot read .vtu files written with appended data (an expat 2.5 incompat
 write them inline binary (vtkXMLWriter::SetDataModeToBinary).
 
 The plugin is found with --plugin, else $HYBRID_VOLUME_PLUGIN, else the build tree next to
-this script, else ParaView's plugin search path (PV_PLUGIN_PATH).
+this script, else ParaView's plugin search path (PV_PLUGIN_PATH). It is loaded only where it is
+not loaded yet (this process, and a connected server's ranks), so the script also runs against
+a pvserver started with PV_PLUGIN_PATH, and main() can be called more than once.
 """
 import argparse
 import json
@@ -61,24 +63,58 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
-def load_plugin(path=None):
-    """Loads the plugin on the client and the servers/satellites."""
+PLUGIN_NAME = "HybridVolume"
+
+
+def _plugin_state(info):
+    """(loaded, file name) of the plugin in a vtkPVPluginsInformation, (False, None) if absent."""
+    for i in range(info.GetNumberOfPlugins()):
+        if info.GetPluginName(i) == PLUGIN_NAME:
+            return bool(info.GetPluginLoaded(i)), info.GetPluginFileName(i)
+    return False, None
+
+
+def load_plugin(path=None, ns=None):
+    """Loads the plugin where it is not loaded yet: in this process and, connected to a server,
+    on the server's ranks; adds its constructors (EnzolikeMesh) to this module and to ns.
+
+    Each side is asked only when its plugin information (the server's is its rank 0's) says
+    the plugin is missing. A side may already have it from PV_PLUGIN_PATH, an earlier call or
+    the GUI, and ParaView 5.11 answers a remote load of a file a server has already loaded with
+    "Plugin load failed: No plugin loaded yet." (vtkPVPluginLoader returns early without
+    setting its Loaded flag), which LoadPlugin(..., remote=True) raises as an error.
+    """
     if path and not os.path.isfile(path):
         sys.exit("render_hybrid_volume.py: no plugin at %s" % path)
     candidates = [path, os.environ.get("HYBRID_VOLUME_PLUGIN"),
                   os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "lib",
                                "paraview-plugins", "HybridVolume", "HybridVolume.so")]
-    for c in candidates:
-        if c and os.path.isfile(c):
-            LoadPlugin(os.path.abspath(c), remote=False, ns=globals())
-            if servermanager.ActiveConnection and servermanager.ActiveConnection.IsRemote():
-                LoadPlugin(os.path.abspath(c), remote=True, ns=globals())
-            return
-    # Plugins loaded at start-up (PV_PLUGIN_PATH) are not yet in this module's namespace.
+    found = next((os.path.abspath(c) for c in candidates if c and os.path.isfile(c)), None)
+    manager = servermanager.vtkSMProxyManager.GetProxyManager().GetPluginManager()
+    sides = [("this process", False, manager.GetLocalInformation())]
+    connection = servermanager.ActiveConnection
+    if connection and connection.IsRemote():
+        sides.append(("the server", True, manager.GetRemoteInformation(connection.Session)))
+    for where, remote, info in sides:
+        loaded, known = _plugin_state(info)
+        if loaded:
+            if path and known and os.path.realpath(known) != os.path.realpath(path):
+                print("render_hybrid_volume.py: %s already has the plugin from %s; %s is not loaded"
+                      % (where, known, path))
+            continue
+        # The file found here, else one the side knows of but has not loaded (a plugin
+        # configuration file's).
+        plugin = found or known
+        if not plugin:
+            sys.exit("render_hybrid_volume.py: the %s plugin is not loaded in %s and no HybridVolume.so was found "
+                     "(--plugin, $HYBRID_VOLUME_PLUGIN, the build tree; or start with PV_PLUGIN_PATH)"
+                     % (PLUGIN_NAME, where))
+        LoadPlugin(plugin, remote=remote, ns=globals())
+    # Plugins loaded before (PV_PLUGIN_PATH, another module) are not yet in these namespaces.
     import paraview.simple
     paraview.simple._add_functions(globals())
-    if "EnzolikeMesh" not in globals():
-        LoadDistributedPlugin("HybridVolume", remote=False, ns=globals())
+    if ns is not None:
+        paraview.simple._add_functions(ns)
 
 
 def make_pipeline(args):
