@@ -12,6 +12,14 @@ if (PVBATCH_EXECUTABLE)
     COMMAND "${PVBATCH_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginLoad.py" "${_hvr_plugin}")
   set_tests_properties(HybridVolume.PluginLoad.pvbatch PROPERTIES LABELS plugin
     PASS_REGULAR_EXPRESSION "TestPluginLoad: ok" TIMEOUT 300)
+  # pvbatch started with PV_PLUGIN_PATH, running the example, which is also given the plugin's
+  # file: no "Plugin load failed" (a second load of the same file) and the scene renders.
+  add_test(NAME HybridVolume.PluginLoad.pvbatch.PluginPath
+    COMMAND "${PVBATCH_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch/render_hybrid_volume.py"
+      --plugin "${_hvr_plugin}" --cells 6000 --size 64 64 --samples 64)
+  set_tests_properties(HybridVolume.PluginLoad.pvbatch.PluginPath PROPERTIES LABELS plugin TIMEOUT 300
+    ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:HybridVolume>"
+    PASS_REGULAR_EXPRESSION "rendered 6000 cells" FAIL_REGULAR_EXPRESSION "Plugin load failed|ERR\\|")
 endif ()
 if (PARAVIEW_EXECUTABLE)
   add_test(NAME HybridVolume.PluginLoad.GUI
@@ -109,4 +117,21 @@ if (PVSERVER_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       "${PROJECT_SOURCE_DIR}/Data/Baseline/HybridPVBatch-mid-zoom.png" "${CMAKE_CURRENT_BINARY_DIR}/client-server")
   set_tests_properties(HybridVolume.ClientServer.2 PROPERTIES LABELS "plugin;mpi" TIMEOUT 600
     RUN_SERIAL ON PASS_REGULAR_EXPRESSION "client-server: ok")
+  # The README's two ways together: PV_PLUGIN_PATH on every pvserver rank, then the example's
+  # LoadPlugin(..., remote=True) from the client (2 ranks); and PV_PLUGIN_PATH on a 1-rank
+  # server and the client too (as in a GUI started with it), rendering twice in the session.
+  foreach (_case "2|server|ServerPluginPath" "1|both|PluginPathBoth")
+    string(REPLACE "|" ";" _parts "${_case}")
+    list(GET _parts 0 _n)
+    list(GET _parts 1 _where)
+    list(GET _parts 2 _name)
+    add_test(NAME HybridVolume.ClientServer.${_n}.${_name}
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-client-server-test.sh" "${MPIEXEC_EXECUTABLE}"
+        "${PVSERVER_EXECUTABLE}" "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestClientServer.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" $<TARGET_FILE:HybridVolumeImageDiff>
+        "${PROJECT_SOURCE_DIR}/Data/Baseline/HybridPVBatch-mid-zoom.png"
+        "${CMAKE_CURRENT_BINARY_DIR}/client-server-${_name}-${_n}" ${_n} ${_where})
+    set_tests_properties(HybridVolume.ClientServer.${_n}.${_name} PROPERTIES LABELS "plugin;mpi"
+      TIMEOUT 600 RUN_SERIAL ON PASS_REGULAR_EXPRESSION "client-server: ok")
+  endforeach ()
 endif ()
