@@ -1,5 +1,5 @@
-"""Helpers shared by scripts/benchmark.py, scripts/benchmark_parallel.py and
-scripts/compare_paraview_volume.py."""
+"""Helpers shared by scripts/benchmark.py, scripts/benchmark_parallel.py,
+scripts/compare_paraview_volume.py and scripts/benchmark_speed.py."""
 import argparse
 import json
 import os
@@ -159,6 +159,81 @@ def run_in_group(cmd, env, timeout, timeout_error="killed after the --timeout of
     return out, err, rc, error
 
 
+# --------------------------------------------------------------------------------------------
+# GNU time
+
+TIME_BIN = "/usr/bin/time"
+
+
+def parse_elapsed(text):
+    """GNU time's "h:mm:ss" or "m:ss.ss" to seconds."""
+    try:
+        parts = [float(x) for x in text.strip().split(":")]
+    except ValueError:
+        return None
+    s = 0.0
+    for x in parts:
+        s = s * 60 + x
+    return s
+
+
+def split_time_output(stderr):
+    """Separates /usr/bin/time -v's report (at the end of stderr) from the program's stderr."""
+    lines = stderr.splitlines()
+    for i in range(len(lines) - 1, -1, -1):
+        if lines[i].lstrip().startswith("Command being timed:"):
+            start = i
+            # "Command exited with non-zero status N" / "Command terminated by signal N" precede it.
+            if start > 0 and lines[start - 1].startswith("Command "):
+                start -= 1
+            return "\n".join(lines[:start]), "\n".join(lines[start:])
+    return stderr, ""
+
+
+TIME_FIELDS = (  # (key, pattern, type) of /usr/bin/time -v's report
+    ("max_rss_kib", r"Maximum resident set size \(kbytes\):\s*(\d+)", int),
+    # "Elapsed (wall clock) time (h:mm:ss or m:ss): 0:01.23": the value is the last field.
+    ("wall_seconds", r"Elapsed \(wall clock\) time.*?:\s*([0-9]+(?::[0-9]+)*(?:\.[0-9]+)?)\s*$",
+     parse_elapsed),
+    ("exit_status", r"Exit status:\s*(-?\d+)", int),
+    ("signal", r"Command terminated by signal (\d+)", int),
+    ("user_seconds", r"User time \(seconds\):\s*([0-9.]+)", float),
+    ("system_seconds", r"System time \(seconds\):\s*([0-9.]+)", float),
+    ("cpu_percent", r"Percent of CPU this job got:\s*([0-9]+)%", int),
+    ("minor_faults", r"Minor \(reclaiming a frame\) page faults:\s*(\d+)", int),
+    ("major_faults", r"Major \(requiring I/O\) page faults:\s*(\d+)", int),
+)
+
+
+def parse_time_report(report):
+    out = {}
+    for key, pattern, kind in TIME_FIELDS:
+        m = re.search(pattern, report, re.M)
+        if m:
+            out[key] = kind(m.group(1))
+    return out
+
+
+def run_timed(cmd, env, timeout, timeout_error="killed after the --timeout of %g s"):
+    """run_in_group of `/usr/bin/time -v cmd`: (stdout, stderr without time's report,
+    returncode, error, usage), usage parse_time_report()'s dict (max_rss_kib, minor_faults, ...;
+    empty without a report). returncode is cmd's: its exit status, or -N when signal N ended it.
+
+    Why GNU time and not os.wait4 or RUSAGE_CHILDREN of this process: a child's ru_maxrss
+    counts the pages of the process it was forked from, until its exec (measured: a
+    hybrid-render run of 158 MiB by time -v gave 418 MiB by os.wait4 when forked from a
+    pvpython of 600 MiB); time's child is forked from time, which is small.
+    """
+    out, err, rc, error = run_in_group([TIME_BIN, "-v"] + list(cmd), env, timeout, timeout_error)
+    prog_err, report = split_time_output(err or "")
+    usage = parse_time_report(report)
+    if "signal" in usage:
+        rc = -usage["signal"]
+    elif rc is not None and "exit_status" in usage:
+        rc = usage["exit_status"]
+    return out, prog_err, rc, error, usage
+
+
 ANSI_ESCAPE = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
@@ -174,6 +249,35 @@ def tail_lines(text, n):
 
 # --------------------------------------------------------------------------------------------
 # Machine
+
+
+def machine_busy_seconds():
+    """CPU seconds all processes of the machine have used (user, nice, system, irq, steal) so far."""
+    try:
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return None
+    busy = v[0] + v[1] + v[2] + (v[5] if len(v) > 5 else 0) + (v[6] if len(v) > 6 else 0) + (
+        v[7] if len(v) > 7 else 0)
+    return busy / float(os.sysconf("SC_CLK_TCK"))
+
+
+def wait_quiet(max_wait, threshold=0.25, window=2.0):
+    """Waits (at most max_wait s) until the machine is nearly idle: under threshold cores busy
+    over a window. Returns (seconds waited, busy cores of the last window or None)."""
+    t0 = time.monotonic()
+    busy = None
+    while True:
+        b0 = machine_busy_seconds()
+        time.sleep(window)
+        b1 = machine_busy_seconds()
+        if b0 is None or b1 is None:
+            return time.monotonic() - t0, None
+        busy = (b1 - b0) / window
+        if busy < threshold or time.monotonic() - t0 >= max_wait:
+            return time.monotonic() - t0, busy
+        time.sleep(1.0)
 
 
 def run_text(cmd, stderr=subprocess.STDOUT, env=None):

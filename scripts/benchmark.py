@@ -24,7 +24,6 @@ import datetime
 import json
 import math
 import os
-import re
 import shlex
 import subprocess
 import sys
@@ -32,13 +31,13 @@ import time
 
 import numpy
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from benchcommon import (add_hybrid_render_options, base_machine_info, cpu_models,  # noqa: E402
-                         display_path, fmt, git_revision, invocation_command, load_run_outputs,
-                         md_table, positive_int, run_text, tail_lines, text_table)
+from benchcommon import (TIME_BIN, add_hybrid_render_options, base_machine_info,  # noqa: E402
+                         cpu_models, display_path, fmt, git_revision, invocation_command,
+                         load_run_outputs, md_table, parse_time_report, positive_int, run_text,
+                         split_time_output, tail_lines, text_table)
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.dirname(SCRIPT_DIR)
-TIME_BIN = "/usr/bin/time"
 KNOWN_MAPPERS = ("hybrid", "bunyk", "projected-tetra")
 # The keys of machine_info() in the order summary.json has always had them.
 MACHINE_KEYS = ("nproc", "cpu", "logical_cpus_in_cpuinfo", "memory", "os", "vtk", "paraview",
@@ -145,58 +144,6 @@ def opengl_renderer():
     except Exception:  # noqa: BLE001  (informational only)
         pass
     return "unknown"
-
-
-def parse_elapsed(text):
-    """GNU time's "h:mm:ss" or "m:ss.ss" to seconds."""
-    try:
-        parts = [float(x) for x in text.strip().split(":")]
-    except ValueError:
-        return None
-    s = 0.0
-    for x in parts:
-        s = s * 60 + x
-    return s
-
-
-def split_time_output(stderr):
-    """Separates /usr/bin/time -v's report (at the end of stderr) from the program's stderr."""
-    lines = stderr.splitlines()
-    for i in range(len(lines) - 1, -1, -1):
-        if lines[i].lstrip().startswith("Command being timed:"):
-            start = i
-            # "Command exited with non-zero status N" / "Command terminated by signal N" precede it.
-            if start > 0 and lines[start - 1].startswith("Command "):
-                start -= 1
-            return "\n".join(lines[:start]), "\n".join(lines[start:])
-    return stderr, ""
-
-
-def parse_time_report(report):
-    out = {}
-    m = re.search(r"Maximum resident set size \(kbytes\):\s*(\d+)", report)
-    if m:
-        out["max_rss_kib"] = int(m.group(1))
-    # "Elapsed (wall clock) time (h:mm:ss or m:ss): 0:01.23": the value is the last field.
-    m = re.search(r"Elapsed \(wall clock\) time.*?:\s*([0-9]+(?::[0-9]+)*(?:\.[0-9]+)?)\s*$", report, re.M)
-    if m:
-        out["wall_seconds"] = parse_elapsed(m.group(1))
-    m = re.search(r"Exit status:\s*(-?\d+)", report)
-    if m:
-        out["exit_status"] = int(m.group(1))
-    m = re.search(r"Command terminated by signal (\d+)", report)
-    if m:
-        out["signal"] = int(m.group(1))
-    m = re.search(r"User time \(seconds\):\s*([0-9.]+)", report)
-    if m:
-        out["user_seconds"] = float(m.group(1))
-    m = re.search(r"System time \(seconds\):\s*([0-9.]+)", report)
-    if m:
-        out["system_seconds"] = float(m.group(1))
-    m = re.search(r"Percent of CPU this job got:\s*([0-9]+)%", report)
-    if m:
-        out["cpu_percent"] = int(m.group(1))
-    return out
 
 
 # --------------------------------------------------------------------------------------------

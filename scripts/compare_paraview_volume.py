@@ -49,8 +49,9 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from benchcommon import (base_machine_info, child_environment, clean_lines,  # noqa: E402
                          display_path, fmt, git_revision, invocation_command, load_run_outputs,
-                         loadavg, md_table, mpi_run_environment, nproc_int, parse_size,
-                         positive_int, run_in_group, text_table)
+                         loadavg, machine_busy_seconds, md_table, mpi_run_environment,
+                         nproc_int, parse_size, positive_int, run_in_group, text_table,
+                         wait_quiet)
 from benchcommon import run_text as common_run_text  # noqa: E402
 
 SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
@@ -299,35 +300,6 @@ def error_lines(text):
                 seen.add(key)
                 out.append(l)
     return out
-
-
-def machine_busy_seconds():
-    """CPU seconds all processes of the machine have used (user, nice, system, irq, steal) so far."""
-    try:
-        with open("/proc/stat") as f:
-            v = [int(x) for x in f.readline().split()[1:]]
-    except (OSError, ValueError):
-        return None
-    busy = v[0] + v[1] + v[2] + (v[5] if len(v) > 5 else 0) + (v[6] if len(v) > 6 else 0) + (
-        v[7] if len(v) > 7 else 0)
-    return busy / float(os.sysconf("SC_CLK_TCK"))
-
-
-def wait_quiet(max_wait, threshold=0.25, window=2.0):
-    """Waits (at most max_wait s) until the machine is nearly idle: under threshold cores busy
-    over a window. Returns (seconds waited, busy cores of the last window or None)."""
-    t0 = time.monotonic()
-    busy = None
-    while True:
-        b0 = machine_busy_seconds()
-        time.sleep(window)
-        b1 = machine_busy_seconds()
-        if b0 is None or b1 is None:
-            return time.monotonic() - t0, None
-        busy = (b1 - b0) / window
-        if busy < threshold or time.monotonic() - t0 >= max_wait:
-            return time.monotonic() - t0, busy
-        time.sleep(1.0)
 
 
 def children_cpu():
