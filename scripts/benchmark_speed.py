@@ -647,7 +647,7 @@ def report_sections(summary, args, runs):
     t = "warm frame (last of %d)" % args.frames if args.frames >= 2 else "first (cold) frame"
     secs = [("Frame time: %s, `%s`, %d repeats" % (t, args.time_field, args.repeats),)
             + table_frames(summary, args)
-            + ("ratios are to the baseline `%s` of this run; lower bound = (pixel tests x %g ns + "
+            + ("Ratios are to the baseline `%s` of this run; lower bound = (pixel tests x %g ns + "
                "samples x %g ns + cells x %g ns + sampled cells x %g ns) / threads; "
                "pixel tests: %s" % (args.cli[0][0], args.lb_pixel_ns, args.lb_sample_ns,
                                     args.lb_assess_ns, args.lb_setup_ns, pixel_source(summary)),)]
@@ -656,12 +656,12 @@ def report_sections(summary, args, runs):
     if args.scaling_threads:
         secs.append(("Threads: %d vs %d" % (args.scaling_threads, args.threads),)
                     + table_threads(summary, args)
-                    + ("ns/cell = assessment phase / input cells; speed-up = time at %d "
-                       "threads / time at %d (medians)" % (args.scaling_threads, args.threads),))
+                    + ("ns/cell = the assessment phase / input cells; speed-up = time at %d "
+                       "thread(s) / time at %d (medians)" % (args.scaling_threads, args.threads),))
     if not args.no_alloc_check:
         secs.append(("Second frame: allocations (--frames 2 minus --frames 1)",)
                     + table_alloc(summary, args)
-                    + ("allocations counted by scripts/alloc_counter.c; new pages = minor page "
+                    + ("Allocations counted by scripts/alloc_counter.c; new pages = minor page "
                        "faults x %d bytes; re-allocates = >= 1 MiB of blocks >= 64 KiB asked "
                        "for or of new pages touched" % PAGE_SIZE,))
     return secs
@@ -713,7 +713,7 @@ def write_markdown(path, args, invocation, started, finished, machine, load, bin
         L.append(md_table(head, rows))
         L.append("")
         if note:
-            L.append(note[0].upper() + note[1:] + ".")
+            L.append(note + ".")
             L.append("")
     failed = [r for r in runs if not r["ok"]]
     if failed:
