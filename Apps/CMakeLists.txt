@@ -1,4 +1,7 @@
-add_library(HybridVolumePresets STATIC HvrColorMap.cxx)
+# The presets that hybrid-render, the demo and the VTK tests share: the paper's camera positions
+# and opacities, and ParaView colour-map files.
+add_library(HybridVolumePresets STATIC
+  HvrCameraPresets.cxx HvrTransferFunctionPresets.cxx HvrParaViewColorMap.cxx)
 set_target_properties(HybridVolumePresets PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(HybridVolumePresets PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(HybridVolumePresets PUBLIC VTK::RenderingCore VTK::CommonDataModel

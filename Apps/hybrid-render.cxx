@@ -32,7 +32,9 @@
 #include "vtkXMLUnstructuredGridReader.h"
 #include "vtk_mpi.h"
 
-#include "HvrColorMap.h"
+#include "HvrCameraPresets.h"
+#include "HvrParaViewColorMap.h"
+#include "HvrTransferFunctionPresets.h"
 
 #include <algorithm>
 #include <array>

@@ -2,7 +2,8 @@
 // presets of hybrid-render and the camera inside the mesh. Tolerance: max channel
 // difference 2/255 (sampling is deterministic and the image is the same with any thread
 // count; the slack covers floating-point differences between compilers and CPUs).
-#include "HvrColorMap.h"
+#include "HvrCameraPresets.h"
+#include "HvrTransferFunctionPresets.h"
 #include "HvrVTKTestUtilities.h"
 #include "vtkHybridUnstructuredVolumeMapper.h"
 
