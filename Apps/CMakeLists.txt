@@ -7,7 +7,8 @@ target_include_directories(HybridVolumePresets PUBLIC "${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(HybridVolumePresets PUBLIC VTK::RenderingCore VTK::CommonDataModel
   PRIVATE VTK::jsoncpp)
 
-add_executable(hybrid-render hybrid-render.cxx)
+add_executable(hybrid-render hybrid-render.cxx
+  HvrRenderOptions.cxx HvrMeshInput.cxx HvrMeshSplit.cxx)
 target_link_libraries(hybrid-render PRIVATE
   HybridVolume::Rendering HybridVolume::Filters HybridVolumePresets
   VTK::IOLegacy VTK::IOXML VTK::IOParallelXML VTK::IOImage VTK::RenderingOpenGL2

@@ -1,0 +1,81 @@
+// hybrid-render's command line: every option in one struct, parsed and checked up front.
+#ifndef HvrRenderOptions_h
+#define HvrRenderOptions_h
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace hvr
+{
+/// How a mesh's cells are dealt to MPI ranks.
+enum class Split
+{
+  Spatial, ///< recursive bisection of the cell centres along the longest axis
+  Random,  ///< a hash of the cell id
+  None     ///< every cell on rank 0
+};
+
+struct RenderOptions
+{
+  bool Help = false;
+
+  // Data: exactly one of Dataset ("enzo") and Input.
+  std::string Dataset;
+  long long Cells = -1; ///< generated cells (-1: the source's default)
+  int Seed = -1;        ///< generator seed (-1: the source's default)
+  std::string Input;
+  std::string Array; ///< empty: choose one
+  bool CellData = false;
+
+  // Transfer function: an opacity preset, or a ParaView colour map file.
+  std::string OpacityPreset = "medium";
+  std::string ColorMapFile;
+  double UnitDistance = 0; ///< 0: bounds diagonal / 100
+
+  // Camera: a preset, or position + focal point (+ view up).
+  std::string CameraPreset = "zoom-out";
+  bool CustomCamera = false;
+  std::array<double, 3> Position{ { 0, 0, 0 } };
+  std::array<double, 3> FocalPoint{ { 0, 0, 0 } };
+  std::array<double, 3> ViewUp{ { 0, 1, 0 } };
+  double ViewAngle = 0;     ///< 0: the preset's (30 degrees)
+  double ParallelScale = 0; ///< 0: perspective
+
+  // Image and sampling.
+  int Width = 1024;
+  int Height = 1024;
+  int Samples = 512;
+  int Threads = 0;
+  int Frames = 1;
+  double Termination = 0.999;
+  std::array<double, 3> Background{ { 0, 0, 0 } };
+
+  // Parallel.
+  std::string Mode = "hybrid";
+  bool ModeGiven = false;
+  double Threshold = -1; ///< -1: auto
+  bool ThresholdGiven = false;
+  hvr::Split SplitMode = hvr::Split::Spatial;
+
+  // Output.
+  std::string Output;
+  std::string Stats;
+  std::string Mapper = "hybrid";
+
+  /// "medium", or the colour map's file name.
+  std::string TransferFunctionName() const;
+  /// The preset's name, or "custom".
+  std::string CameraName() const;
+};
+
+/// The text of --help.
+const char* Usage();
+
+/// Parses and checks the whole command line (values, ranges, names of presets, mappers and
+/// modes, combinations of options, output types). Throws hvr::CLIError with a message
+/// naming the option on any problem. Touches no file.
+RenderOptions ParseOptions(const std::vector<std::string>& args);
+} // namespace hvr
+
+#endif
