@@ -36,6 +36,8 @@
 #include "HvrRenderOptions.h"
 #include "HvrTransferFunctionPresets.h"
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -381,27 +383,38 @@ double RenderFrames(const RenderOptions& opt, Scene& scene)
   return seconds;
 }
 
-/// The mapper's statistics of the last frame (JSON text).
-std::string FrameStatistics(const RenderOptions& opt, Scene& scene)
+using JSON = nlohmann::ordered_json; // keeps the mapper's order of members
+
+/// The mapper's statistics of the last frame as they are (whatever its phases are called).
+JSON FrameStatistics(const RenderOptions& opt, Scene& scene)
 {
-  if (opt.Mapper == "hybrid")
+  if (opt.Mapper != "hybrid")
   {
-    std::string json = scene.Hybrid->GetLastFrameStatistics();
-    if (json.empty())
-    {
-      throw CLIError("rendering failed (see the messages above)", 1);
-    }
-    return json;
+    // VTK's mappers report no phases: the frame is the window render.
+    JSON stats = JSON::object();
+    stats["total_seconds"] = 0.0;
+    stats["image"] = { opt.Width, opt.Height };
+    return stats;
   }
-  // VTK's mappers report no phases: the frame is the window render.
-  char buf[256];
-  std::snprintf(buf,
-    sizeof(buf),
-    "{\n  \"total_seconds\": %.9g,\n  \"image\": [%d, %d]\n}\n",
-    0.0,
-    opt.Width,
-    opt.Height);
-  return buf;
+  const std::string text = scene.Hybrid->GetLastFrameStatistics();
+  if (text.empty())
+  {
+    throw CLIError("rendering failed (see the messages above)", 1);
+  }
+  JSON stats;
+  try
+  {
+    stats = JSON::parse(text);
+  }
+  catch (const JSON::exception& e)
+  {
+    throw CLIError(std::string("the mapper's statistics are not valid JSON: ") + e.what(), 1);
+  }
+  if (!stats.is_object())
+  {
+    throw CLIError("the mapper's statistics are not a JSON object", 1);
+  }
+  return stats;
 }
 
 void WriteImage(const RenderOptions& opt, Scene& scene)
@@ -460,39 +473,24 @@ void PrintSummary(const RenderOptions& opt,
   std::printf("window render (wall, incl. OpenGL): %.4f s\n", renderSeconds);
 }
 
+/// The frame's statistics with hybrid-render's members added, to opt.Stats.
 void WriteStatistics(const RenderOptions& opt,
   const LoadedMesh& mesh,
   const Scene& scene,
-  const std::string& frameJSON,
+  JSON stats,
   double renderSeconds)
 {
-  std::string json = frameJSON;
-  const size_t close = json.rfind('}');
-  char extra[512];
-  std::snprintf(extra,
-    sizeof(extra),
-    ",\n  \"load_seconds\": %.9g,\n  \"distribute_seconds\": %.9g,\n  \"render_window_seconds\": "
-    "%.9g,\n  \"mapper\": \"%s\",\n  \"dataset\": \"%s\",\n"
-    "  \"input_cells\": %lld,\n  \"transfer_function\": \"%s\",\n  \"camera\": \"%s\",\n"
-    "  \"unit_distance\": %.9g\n",
-    mesh.LoadSeconds,
-    mesh.DistributeSeconds,
-    renderSeconds,
-    opt.Mapper.c_str(),
-    opt.Dataset.empty() ? "file" : "enzo",
-    mesh.InputCells,
-    opt.ColorMapFile.empty() ? opt.OpacityPreset.c_str() : "colormap",
-    opt.CameraName().c_str(),
-    scene.UnitDistance);
-  // Drop the closing newline before '}' and append our members.
-  size_t cut = close;
-  while (cut > 0 && (json[cut - 1] == '\n' || json[cut - 1] == ' '))
-  {
-    --cut;
-  }
-  json = json.substr(0, cut) + extra + "}\n";
+  stats["load_seconds"] = mesh.LoadSeconds;
+  stats["distribute_seconds"] = mesh.DistributeSeconds;
+  stats["render_window_seconds"] = renderSeconds;
+  stats["mapper"] = opt.Mapper;
+  stats["dataset"] = opt.Dataset.empty() ? "file" : "enzo";
+  stats["input_cells"] = mesh.InputCells;
+  stats["transfer_function"] = opt.ColorMapFile.empty() ? opt.OpacityPreset : "colormap";
+  stats["camera"] = opt.CameraName();
+  stats["unit_distance"] = scene.UnitDistance;
   std::ofstream out(opt.Stats);
-  out << json;
+  out << stats.dump(2) << "\n";
   if (!out)
   {
     throw CLIError("could not write '" + opt.Stats + "'", 1);
@@ -510,7 +508,7 @@ void Run(const RenderOptions& opt)
   Scene scene;
   BuildScene(opt, mesh, scene);
   const double renderSeconds = RenderFrames(opt, scene);
-  const std::string frameJSON = FrameStatistics(opt, scene);
+  const JSON frameStats = FrameStatistics(opt, scene);
   if (Rank() != 0)
   {
     return;
@@ -522,7 +520,7 @@ void Run(const RenderOptions& opt)
   PrintSummary(opt, mesh, scene, renderSeconds);
   if (!opt.Stats.empty())
   {
-    WriteStatistics(opt, mesh, scene, frameJSON, renderSeconds);
+    WriteStatistics(opt, mesh, scene, frameStats, renderSeconds);
   }
 }
 } // namespace

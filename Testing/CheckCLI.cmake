@@ -17,7 +17,7 @@ endfunction()
 function(expect_keys file)
   file(READ "${file}" json)
   foreach (key total_seconds phases cells samples partials peak_sample_bytes image
-      samples_per_ray threads load_seconds)
+      samples_per_ray threads ${ARGN})
     string(JSON v ERROR_VARIABLE e GET "${json}" ${key})
     if (e)
       message(SEND_ERROR "${file}: missing key ${key}")
@@ -41,7 +41,10 @@ run(enzo --dataset enzo --cells 20000 --size 96x80 --samples 200 --threads 2
 if (NOT EXISTS "${OUT}/enzo.png")
   message(SEND_ERROR "no PNG written")
 endif ()
-expect_keys("${OUT}/enzo.json")
+# hybrid-render's own members, added to the mapper's JSON.
+set(_app_keys load_seconds distribute_seconds render_window_seconds mapper dataset input_cells
+  transfer_function camera unit_distance)
+expect_keys("${OUT}/enzo.json" ${_app_keys})
 file(READ "${OUT}/enzo.json" j)
 string(JSON ww GET "${j}" image 0)
 string(JSON hh GET "${j}" image 1)
@@ -73,6 +76,20 @@ foreach (cam zoom-out mid-zoom zoom-in)
       --stats "${OUT}/${cam}-${tf}.json")
   endforeach ()
 endforeach ()
+# VTK's mappers have no statistics of their own: the JSON still holds the app's members.
+run(bunyk-stats --dataset enzo --cells 3000 --size 32x32 --mapper bunyk --stats "${OUT}/bunyk.json")
+file(READ "${OUT}/bunyk.json" j)
+foreach (key total_seconds image ${_app_keys})
+  string(JSON v ERROR_VARIABLE e GET "${j}" ${key})
+  if (e)
+    message(SEND_ERROR "bunyk.json: missing key ${key}")
+  endif ()
+endforeach ()
+string(JSON m GET "${j}" mapper)
+string(JSON n GET "${j}" input_cells)
+if (NOT m STREQUAL "bunyk" OR n LESS 1)
+  message(SEND_ERROR "bunyk.json: mapper '${m}', input_cells ${n}")
+endif ()
 run(custom-ortho --dataset enzo --cells 6000 --size 40x30 --samples 64 --camera-position 0.5,0.5,3
   --focal-point 0.5,0.5,0.5 --view-up 0,1,0 --parallel-scale 0.7 --background 0.2,0.2,0.2
   --unit-distance 0.05 --output "${OUT}/ortho.png")
@@ -86,11 +103,11 @@ endif ()
 foreach (ext vtu pvtu vtk)
   run("input-${ext}" --input "${OUT}/meshes/mesh.${ext}" --array temperature --size 40x40
     --samples 64 --stats "${OUT}/input-${ext}.json")
-  expect_keys("${OUT}/input-${ext}.json")
+  expect_keys("${OUT}/input-${ext}.json" ${_app_keys})
 endforeach ()
 run(cell-data --input "${OUT}/meshes/mesh.vtu" --array pressure --cell-data --size 40x40
   --samples 64 --stats "${OUT}/cell.json")
-expect_keys("${OUT}/cell.json")
+expect_keys("${OUT}/cell.json" ${_app_keys})
 run(colormap --input "${OUT}/meshes/mesh.vtu" --array temperature --colormap
   "${OUT}/meshes/preset.json" --size 40x40 --samples 64)
 
