@@ -18,7 +18,7 @@ namespace
 const char* UsageText = R"(usage: hybrid-render [options]
 Data (one of):
   --dataset enzo [--cells N] [--seed K]   generated Enzo-like mesh (N approx. tets, default 1000000)
-  --input FILE                            .vtu (inline/binary, not appended), .pvtu or legacy .vtk
+  --input FILE                            .vtu, .pvtu or legacy .vtk unstructured grid
   --array NAME                            scalar array to render (default: the active scalars)
   --cell-data                             take --array from the cell data (default point data)
 Transfer function (one of; default --tf medium):

@@ -53,6 +53,60 @@ add_test(NAME HybridVolume.CLI.Render
     -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLI.cmake")
 set_tests_properties(HybridVolume.CLI.Render PROPERTIES LABELS cli TIMEOUT 600)
 
+# Input files: those hybrid-render reads (appended data, raw, base64 or compressed, .pvtu) and
+# those it refuses, each with the reason (not the old "appended data fails" hint).
+add_test(NAME HybridVolume.CLI.Inputs.Write
+  COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/WriteCLIInputs.py"
+    "${_hvr_out}/inputs")
+set_tests_properties(HybridVolume.CLI.Inputs.Write PROPERTIES LABELS cli
+  FIXTURES_SETUP cli_inputs PASS_REGULAR_EXPRESSION "WriteCLIInputs: ok")
+# hvr_cli_case(NAME ok|fail REGEX ARGS...): stdout (ok) or stderr (fail) matches REGEX, and
+# nothing printed blames "appended data".
+function(hvr_cli_case name expect regex)
+  string(REPLACE ";" "|" _args "${ARGN}")
+  add_test(NAME HybridVolume.CLI.${name}
+    COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} "-DARGS=${_args}" -DEXPECT=${expect}
+      "-DMATCH=${regex}" "-DNOT_MATCH=appended data" -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLIRun.cmake")
+  set_tests_properties(HybridVolume.CLI.${name} PROPERTIES LABELS cli TIMEOUT 300
+    FIXTURES_REQUIRED cli_inputs)
+endfunction()
+set(_in "${_hvr_out}/inputs")
+set(_small --size;24x24;--samples;16;--threads;2)
+foreach (_case
+    "raw|appended-raw.vtu|2560 (input )?cells"
+    "base64|appended-base64.vtu|2560 (input )?cells"
+    "zlib|appended-zlib.vtu|2560 (input )?cells"
+    "lz4|appended-lz4.vtu|2560 (input )?cells"
+    "raw-98k|appended-raw-98k.vtu|98415 (input )?cells"
+    "pvtu|appended.pvtu|[0-9]+ (input )?cells")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(Appended.${_n} ok "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+foreach (_case
+    "NotXML|not-xml.vtu|is not a VTK XML file"
+    "Empty|empty.vtu|is empty"
+    "SurfaceAsVtu|surface.vtu|is a VTK XML PolyData file.*not an unstructured grid"
+    "ImageAsVtu|image.vtu|is a VTK XML ImageData file.*not an unstructured grid"
+    "Truncated|truncated.vtu|data is truncated or corrupt.*Read 0 of"
+    "BrokenXML|broken-xml.vtu|XML is not well formed.*unclosed token"
+    "CorruptZlib|corrupt-zlib.vtu|data is truncated or corrupt.*Zlib error"
+    "NoCells|no-cells.vtu|4 points but no cells"
+    "MissingPiece|missing-piece.pvtu|piece 1 of .*missing-piece_1.vtu.*cannot be opened"
+    "LegacySurface|legacy-surface.vtk|is not a legacy VTK unstructured grid: it is a legacy VTK polydata"
+    "XMLAsLegacy|xml-named.vtk|is not a legacy VTK file.*it is a VTK XML file")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(BadFile.${_n} fail "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
+set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")
+
 # ---- The distributed scheme through MPI (mpiexec -n 1..4; oversubscribed on small machines).
 find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
 if (MPIEXEC_EXECUTABLE)

@@ -1,0 +1,125 @@
+# Writes the input files of the hybrid-render input tests (Testing/CMakeLists.txt): .vtu and
+# .pvtu files with appended data (raw, base64, compressed), which this VTK reads, and files
+# that hybrid-render must refuse with the reason: not XML, empty, XML of other dataset
+# types, truncated or corrupt data, a grid without cells, a .pvtu missing a piece, legacy
+# files that are not unstructured grids.
+# Usage: pvpython WriteCLIInputs.py OUTDIR
+import math
+import os
+import sys
+
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkUnstructuredGrid
+from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
+from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
+from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter
+from vtkmodules.vtkIOXML import (vtkXMLImageDataWriter, vtkXMLPolyDataWriter,
+                                 vtkXMLUnstructuredGridWriter)
+
+out = sys.argv[1]
+os.makedirs(out, exist_ok=True)
+
+
+def path(name):
+    return os.path.join(out, name)
+
+
+def blob_image(n):
+    """n^3 points on [0, 1]^3 with a point array 'temperature' (active scalars)."""
+    img = vtkImageData()
+    img.SetDimensions(n, n, n)
+    img.SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1))
+    t = vtkFloatArray()
+    t.SetName("temperature")
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                x, y, z = i / (n - 1), j / (n - 1), k / (n - 1)
+                t.InsertNextValue(math.exp(-8 * ((x - 0.5) ** 2 + (y - 0.4) ** 2 + (z - 0.6) ** 2)))
+    img.GetPointData().SetScalars(t)
+    return img
+
+
+def tets(img):
+    tri = vtkDataSetTriangleFilter()
+    tri.SetInputData(img)
+    tri.Update()
+    return tri.GetOutput()
+
+
+def write_vtu(grid, name, mode="binary", encode=True, compressor=None):
+    w = vtkXMLUnstructuredGridWriter()
+    w.SetFileName(path(name))
+    w.SetInputData(grid)
+    {"binary": w.SetDataModeToBinary, "appended": w.SetDataModeToAppended,
+     "ascii": w.SetDataModeToAscii}[mode]()
+    w.SetEncodeAppendedData(1 if encode else 0)
+    {None: w.SetCompressorTypeToNone, "zlib": w.SetCompressorTypeToZLib,
+     "lz4": w.SetCompressorTypeToLZ4, "lzma": w.SetCompressorTypeToLZMA}[compressor]()
+    assert w.Write() == 1, name
+
+
+small = tets(blob_image(9))  # 2560 tetrahedra
+
+# ---- Appended data, as ParaView's writer saves it by default: all read fine here.
+write_vtu(small, "appended-raw.vtu", "appended", encode=False)
+write_vtu(small, "appended-base64.vtu", "appended", encode=True)
+write_vtu(small, "appended-zlib.vtu", "appended", encode=False, compressor="zlib")
+write_vtu(small, "appended-lz4.vtu", "appended", encode=False, compressor="lz4")
+write_vtu(tets(blob_image(28)), "appended-raw-98k.vtu", "appended", encode=False)  # 98415 tets
+pw = vtkXMLPUnstructuredGridWriter()
+pw.SetFileName(path("appended.pvtu"))
+pw.SetInputData(small)
+pw.SetNumberOfPieces(2)
+pw.SetStartPiece(0)
+pw.SetEndPiece(1)
+pw.SetDataModeToAppended()
+pw.SetEncodeAppendedData(0)
+assert pw.Write() == 1
+
+# ---- Files to refuse, each for its own reason.
+with open(path("not-xml.vtu"), "wb") as f:
+    f.write(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR binary data, not XML")
+open(path("empty.vtu"), "wb").close()
+surface = vtkGeometryFilter()
+surface.SetInputData(small)
+surface.Update()
+w = vtkXMLPolyDataWriter()
+w.SetFileName(path("surface.vtu"))  # a .vtp renamed
+w.SetInputData(surface.GetOutput())
+assert w.Write() == 1
+w = vtkXMLImageDataWriter()
+w.SetFileName(path("image.vtu"))
+w.SetInputData(blob_image(5))
+assert w.Write() == 1
+raw = open(path("appended-raw.vtu"), "rb").read()
+with open(path("truncated.vtu"), "wb") as f:
+    f.write(raw[: len(raw) // 2])  # cut inside the appended data
+with open(path("broken-xml.vtu"), "wb") as f:
+    f.write(raw[:300])  # cut inside the XML header
+z = bytearray(open(path("appended-zlib.vtu"), "rb").read())
+start = z.find(b"<AppendedData") + 200
+for i in range(start, start + 200):
+    z[i] ^= 0x55  # garbles the compressed blocks
+with open(path("corrupt-zlib.vtu"), "wb") as f:
+    f.write(bytes(z))
+pts = vtkPoints()
+for p in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]:
+    pts.InsertNextPoint(p)
+nocells = vtkUnstructuredGrid()
+nocells.SetPoints(pts)
+write_vtu(nocells, "no-cells.vtu")
+# A .pvtu whose second piece is missing.
+text = open(path("appended.pvtu")).read().replace("appended_", "missing-piece_")
+with open(path("missing-piece.pvtu"), "w") as f:
+    f.write(text)
+with open(path("missing-piece_0.vtu"), "wb") as f:
+    f.write(open(path("appended_0.vtu"), "rb").read())
+lw = vtkPolyDataWriter()
+lw.SetFileName(path("legacy-surface.vtk"))
+lw.SetInputData(surface.GetOutput())
+assert lw.Write() == 1
+with open(path("xml-named.vtk"), "wb") as f:
+    f.write(raw)
+print("WriteCLIInputs: ok")
