@@ -17,7 +17,7 @@ target_link_libraries(hybrid-render PRIVATE
   HybridVolume::Rendering HybridVolume::Filters HybridVolumePresets
   VTK::IOLegacy VTK::IOXML VTK::IOParallelXML VTK::IOImage VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::RenderingUI VTK::InteractionStyle VTK::ParallelMPI
-  VTK::FiltersExtraction VTK::mpi nlohmann_json::nlohmann_json)
+  VTK::FiltersExtraction VTK::FiltersCore VTK::IOExodus VTK::mpi nlohmann_json::nlohmann_json)
 vtk_module_autoinit(TARGETS hybrid-render MODULES VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingUI)
 install(TARGETS hybrid-render RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

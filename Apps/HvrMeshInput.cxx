@@ -3,8 +3,12 @@
 #include "HvrCLIError.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkAppendFilter.h"
 #include "vtkCellData.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
+#include "vtkExodusIIReader.h"
 #include "vtkLogger.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -12,13 +16,18 @@
 #include "vtkPointData.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridReader.h"
+#include "vtkXMLMultiBlockDataReader.h"
 #include "vtkXMLPUnstructuredGridReader.h"
+#include "vtkXMLPartitionedDataSetCollectionReader.h"
+#include "vtkXMLPartitionedDataSetReader.h"
 #include "vtkXMLUnstructuredGridReader.h"
 
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 
 namespace hvr
@@ -206,47 +215,144 @@ std::string NotXMLHint(const std::string& head)
   return "";
 }
 
-/// Refuses XML VTK files of dataset types that are not unstructured grids.
-void CheckXMLType(const std::string& file, const std::string& type, const std::string& expected)
+/// Refuses an XML VTK file of a dataset type that holds no unstructured grids.
+[[noreturn]] void CheckXMLType(const std::string& file, const std::string& type)
 {
-  if (type == expected)
-  {
-    return;
-  }
   const bool surface = type == "PolyData" || type == "PPolyData";
   BadInput(Quoted(file) + " is a VTK XML " + type + " file" +
     (surface ? " (surfaces, lines and points, as .vtp files hold: no volume cells)" : "") +
-    ", not an unstructured grid (" + expected +
-    "); hybrid-render renders unstructured grids (tetrahedra, hexahedra, wedges, pyramids): "
-    "convert it, e.g. with ParaView's Tetrahedralize filter, and save it as .vtu");
+    ", not an unstructured grid; hybrid-render renders unstructured grids (tetrahedra, "
+    "hexahedra, wedges, pyramids) and collections of them: convert it, e.g. with ParaView's "
+    "Tetrahedralize filter, and save it as .vtu");
 }
 
-/// The piece files a .pvtu lists (Source attributes), relative to its folder.
-void CheckPieces(const std::string& file, const std::string& text)
+/// The files that a .pvtu (<Piece Source=...>) or a .vtm/.vtpd/.vtpc (<DataSet file=...>)
+/// refers to exist, relative to its folder.
+void CheckReferencedFiles(const std::string& file, const std::string& type)
 {
+  const bool pieces = type == "PUnstructuredGrid";
+  const std::string text = Head(file, 64 << 20);
   static const std::regex source("<Piece[^>]*\\bSource=\"([^\"]*)\"");
-  int index = 0, found = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), source);
+  static const std::regex dataset("<DataSet[^>]*\\bfile=\"([^\"]*)\"");
+  int index = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), pieces ? source : dataset);
        it != std::sregex_iterator();
        ++it, ++index)
   {
-    const std::string piece = (*it)[1].str();
-    const std::string path =
-      piece.empty() || piece[0] == '/' ? piece : Directory(file) + "/" + piece;
-    if (!std::ifstream(path).good())
+    const std::string ref = (*it)[1].str();
+    const std::string path = !ref.empty() && ref[0] == '/' ? ref : Directory(file) + "/" + ref;
+    if (ref.empty() || !std::ifstream(path).good())
     {
-      BadInput("piece " + std::to_string(index) + " of " + Quoted(file) + ", " + Quoted(piece) +
-        ", cannot be opened (looked for " + Quoted(path) + ")");
+      BadInput(std::string(pieces ? "piece " : "block ") + std::to_string(index) + " of " +
+        Quoted(file) + ", " + Quoted(ref) + ", cannot be opened (looked for " + Quoted(path) + ")");
     }
-    ++found;
   }
-  if (found == 0)
+  if (index == 0 && pieces)
   {
     BadInput(Quoted(file) + " lists no pieces (no <Piece Source=\"...\"> elements)");
   }
 }
 
-vtkSmartPointer<vtkUnstructuredGrid> ReadXML(const std::string& file, const std::string& ext)
+/// The leaves of a composite dataset merged into one unstructured grid. Leaves that are not
+/// unstructured grids with cells are left out (with a note); arrays that some blocks lack
+/// are dropped by the merge (with a note).
+vtkSmartPointer<vtkUnstructuredGrid> MergeBlocks(vtkCompositeDataSet* data,
+  const std::string& file,
+  std::vector<std::string>& notes)
+{
+  std::vector<vtkUnstructuredGrid*> grids;
+  std::map<std::string, int> leftOut;
+  vtkSmartPointer<vtkCompositeDataIterator> it;
+  it.TakeReference(data->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    auto* ug = vtkUnstructuredGrid::SafeDownCast(leaf);
+    if (ug && ug->GetNumberOfCells() > 0)
+    {
+      grids.push_back(ug);
+    }
+    else if (leaf)
+    {
+      ++leftOut[ug ? "unstructured grid without cells" : leaf->GetClassName()];
+    }
+  }
+  std::string others;
+  for (const auto& kv : leftOut)
+  {
+    others += (others.empty() ? "" : ", ") + std::to_string(kv.second) + " " + kv.first;
+  }
+  if (grids.empty())
+  {
+    BadInput(Quoted(file) + " holds no unstructured grid with cells" +
+      (others.empty() ? std::string(" (no blocks)") : " (its blocks: " + others + ")"));
+  }
+  if (!others.empty())
+  {
+    notes.push_back(
+      "left out of " + Quoted(file) + " (not unstructured grids with cells): " + others);
+  }
+  if (grids.size() == 1)
+  {
+    return grids[0];
+  }
+  vtkNew<vtkAppendFilter> append;
+  for (auto* g : grids)
+  {
+    append->AddInputData(g);
+  }
+  append->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> merged = append->GetOutput();
+  notes.push_back("merged " + std::to_string(grids.size()) + " blocks of " + Quoted(file));
+  return merged;
+}
+
+/// Reads with the reader that the VTKFile type names.
+vtkSmartPointer<vtkUnstructuredGrid> ReadXMLOfType(const std::string& file,
+  const std::string& type,
+  std::vector<std::string>& notes)
+{
+  vtkSmartPointer<vtkXMLReader> reader;
+  if (type == "UnstructuredGrid")
+  {
+    reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  }
+  else if (type == "PUnstructuredGrid")
+  {
+    reader = vtkSmartPointer<vtkXMLPUnstructuredGridReader>::New();
+  }
+  else if (type == "vtkMultiBlockDataSet")
+  {
+    reader = vtkSmartPointer<vtkXMLMultiBlockDataReader>::New();
+  }
+  else if (type == "vtkPartitionedDataSet")
+  {
+    reader = vtkSmartPointer<vtkXMLPartitionedDataSetReader>::New();
+  }
+  else if (type == "vtkPartitionedDataSetCollection")
+  {
+    reader = vtkSmartPointer<vtkXMLPartitionedDataSetCollectionReader>::New();
+  }
+  else
+  {
+    CheckXMLType(file, type);
+  }
+  if (type != "UnstructuredGrid")
+  {
+    CheckReferencedFiles(file, type);
+  }
+  reader->SetFileName(file.c_str());
+  RunReader(reader, file);
+  vtkDataObject* out = reader->GetOutputDataObject(0);
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(out))
+  {
+    return MergeBlocks(composite, file, notes);
+  }
+  return vtkUnstructuredGrid::SafeDownCast(out);
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> ReadXML(const std::string& file,
+  std::vector<std::string>& notes)
 {
   const std::string head = Head(file, 1 << 16);
   if (head.empty())
@@ -258,20 +364,7 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadXML(const std::string& file, const std:
   {
     BadInput(Quoted(file) + " is not a VTK XML file" + NotXMLHint(head));
   }
-  if (ext == ".pvtu")
-  {
-    CheckXMLType(file, type, "PUnstructuredGrid");
-    CheckPieces(file, Head(file, 64 << 20));
-    vtkNew<vtkXMLPUnstructuredGridReader> reader;
-    reader->SetFileName(file.c_str());
-    RunReader(reader, file);
-    return reader->GetOutput();
-  }
-  CheckXMLType(file, type, "UnstructuredGrid");
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  reader->SetFileName(file.c_str());
-  RunReader(reader, file);
-  return reader->GetOutput();
+  return ReadXMLOfType(file, type, notes);
 }
 
 // ---- Legacy VTK files.
@@ -302,28 +395,86 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadLegacy(const std::string& file)
   RunReader(reader, file);
   return reader->GetOutput();
 }
+
+// ---- Exodus II files.
+
+vtkSmartPointer<vtkUnstructuredGrid> ReadExodus(const std::string& file,
+  std::vector<std::string>& notes)
+{
+  const std::string head = Head(file, 8);
+  if (head.empty())
+  {
+    BadInput(Quoted(file) + " is empty");
+  }
+  if (head.compare(0, 3, "CDF") != 0 && head.compare(0, 4, "\x89HDF") != 0)
+  {
+    BadInput(Quoted(file) + " is not an Exodus II file (those are netCDF or HDF5 data)");
+  }
+  vtkNew<vtkExodusIIReader> reader;
+  {
+    ScopedCapture capture; // CanReadFile reports through vtkErrorMacro too
+    if (!reader->CanReadFile(file.c_str()))
+    {
+      BadInput(
+        "the Exodus II reader cannot open " + Quoted(file) + JoinMessages(capture.Window->Errors));
+    }
+  }
+  reader->SetFileName(file.c_str());
+  {
+    ScopedCapture capture;
+    reader->UpdateInformation();
+  }
+  reader->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
+  reader->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
+  const int steps = reader->GetNumberOfTimeSteps();
+  if (steps > 1)
+  {
+    notes.push_back("read time step 0 of " + std::to_string(steps) + " of " + Quoted(file));
+  }
+  RunReader(reader, file);
+  auto* composite = vtkCompositeDataSet::SafeDownCast(reader->GetOutputDataObject(0));
+  if (!composite)
+  {
+    BadInput("the Exodus II reader gave no blocks for " + Quoted(file));
+  }
+  return MergeBlocks(composite, file, notes);
+}
 } // namespace
 
+const char* SupportedInputs()
+{
+  return "VTK XML .vtu, .pvtu, .vtm, .vtpd, .vtpc; legacy VTK .vtk; Exodus II .e, .exo, .ex2, "
+         ".exii, .g, .gen";
+}
+
 vtkSmartPointer<vtkUnstructuredGrid> ReadMeshFile(const std::string& file,
-  std::vector<std::string>& /*notes*/)
+  std::vector<std::string>& notes)
 {
   if (!std::ifstream(file).good())
   {
     BadInput("cannot open input file " + Quoted(file));
   }
   const std::string ext = Extension(file);
+  static const std::set<std::string> xml = { ".vtu", ".pvtu", ".vtm", ".vtmb", ".vtpd", ".vtpc" };
+  static const std::set<std::string> exodus = { ".e", ".exo", ".ex2", ".exii", ".g", ".gen" };
   vtkSmartPointer<vtkUnstructuredGrid> grid;
-  if (ext == ".vtu" || ext == ".pvtu")
+  if (xml.count(ext))
   {
-    grid = ReadXML(file, ext);
+    grid = ReadXML(file, notes);
   }
   else if (ext == ".vtk")
   {
     grid = ReadLegacy(file);
   }
+  else if (exodus.count(ext))
+  {
+    grid = ReadExodus(file, notes);
+  }
   else
   {
-    throw CLIError("--input: unsupported file type (use .vtu, .pvtu or .vtk): " + Quoted(file), 2);
+    throw CLIError("--input: unsupported file type " + Quoted(ext) + " (" + SupportedInputs() +
+        "): " + Quoted(file),
+      2);
   }
   if (!grid || grid->GetNumberOfPoints() == 0)
   {
@@ -337,25 +488,138 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadMeshFile(const std::string& file,
   return grid;
 }
 
+std::string ScalarChoice::Describe() const
+{
+  return std::string(this->CellData ? "cell" : "point") + " array '" + this->Name + "'";
+}
+
+bool IsBookkeepingArray(vtkDataArray* array)
+{
+  if (array->GetDataType() == VTK_ID_TYPE)
+  {
+    return true;
+  }
+  const std::string name = array->GetName() ? array->GetName() : "";
+  const std::string lower = Lower(name);
+  static const std::set<std::string> names = { "id",
+    "ids",
+    "gid",
+    "globalnodeid",
+    "globalelementid",
+    "pedigreenodeid",
+    "pedigreeelementid",
+    "objectid",
+    "blockid",
+    "processid",
+    "elementblockids",
+    "cellid",
+    "cellids",
+    "pointid",
+    "pointids",
+    "nodeid",
+    "elementid",
+    "originalids",
+    "node_id",
+    "element_id",
+    "cell_id",
+    "point_id",
+    "material",
+    "materialid" };
+  auto endsWith = [](const std::string& s, const char* suffix)
+  {
+    const std::string x = suffix;
+    return s.size() > x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+  };
+  return names.count(lower) > 0 || lower.compare(0, 3, "vtk") == 0 || endsWith(name, "Id") ||
+    endsWith(name, "Ids") || endsWith(name, "ID") || endsWith(lower, "_id") ||
+    endsWith(lower, "_ids");
+}
+
+namespace
+{
+/// The first one-component, non-bookkeeping array of `data` ("" when none).
+std::string FirstField(vtkDataSetAttributes* data, std::vector<std::string>& skipped)
+{
+  for (int i = 0; i < data->GetNumberOfArrays(); ++i)
+  {
+    vtkDataArray* a = data->GetArray(i);
+    if (!a || !a->GetName())
+    {
+      continue;
+    }
+    if (a->GetNumberOfComponents() == 1 && !IsBookkeepingArray(a))
+    {
+      return a->GetName();
+    }
+    skipped.push_back(a->GetName());
+  }
+  return "";
+}
+
+ScalarChoice Automatic(vtkUnstructuredGrid* grid, bool cellData)
+{
+  ScalarChoice c;
+  c.Chosen = true;
+  c.CellData = cellData;
+  vtkDataSetAttributes* first = cellData ? static_cast<vtkDataSetAttributes*>(grid->GetCellData())
+                                         : static_cast<vtkDataSetAttributes*>(grid->GetPointData());
+  vtkDataArray* active = first->GetScalars();
+  if (active && active->GetNumberOfComponents() == 1)
+  {
+    c.Name = active->GetName() ? active->GetName() : "";
+    c.Why = "the active scalars";
+    return c;
+  }
+  std::vector<std::string> skipped;
+  c.Name = FirstField(first, skipped);
+  if (c.Name.empty() && !cellData)
+  {
+    c.CellData = true;
+    c.Name = FirstField(grid->GetCellData(), skipped);
+  }
+  std::string list;
+  for (const auto& n : skipped)
+  {
+    list += (list.empty() ? "" : ", ") + n;
+  }
+  if (c.Name.empty())
+  {
+    BadInput(std::string("the input has no ") + (cellData ? "cell" : "point or cell") +
+      " array to render" +
+      (list.empty() ? "" : " (only ids, bookkeeping or vectors: " + list + ")") +
+      "; name one with --array");
+  }
+  c.Why = std::string("no active scalars: the first ") + (c.CellData ? "cell" : "point") +
+    " array that is not an id" + (list.empty() ? "" : " (skipped " + list + ")");
+  return c;
+}
+} // namespace
+
 ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid, const std::string& requested, bool cellData)
 {
+  if (requested.empty())
+  {
+    return Automatic(grid, cellData);
+  }
   ScalarChoice choice;
   choice.Name = requested;
   choice.CellData = cellData;
   vtkDataArray* array = GetScalars(grid, choice);
   if (!array)
   {
-    const std::string where = cellData ? "cell" : "point";
-    if (!requested.empty())
-    {
-      BadInput("no " + where + " array named '" + requested + "'");
-    }
-    BadInput("the input has no active " + where + " scalars; name one with --array");
+    ScalarChoice other = choice;
+    other.CellData = !cellData;
+    const bool elsewhere = GetScalars(grid, other) != nullptr;
+    BadInput(std::string("no ") + (cellData ? "cell" : "point") + " array named '" + requested +
+      "'" +
+      (elsewhere ? std::string(" (there is a ") + (cellData ? "point" : "cell") +
+            " array of that name: " + (cellData ? "drop" : "add") + " --cell-data)"
+                 : ""));
   }
   if (array->GetNumberOfComponents() != 1)
   {
-    BadInput("array '" + std::string(array->GetName() ? array->GetName() : "") + "' has " +
-      std::to_string(array->GetNumberOfComponents()) + " components; need 1");
+    BadInput("array '" + requested + "' has " + std::to_string(array->GetNumberOfComponents()) +
+      " components; need 1");
   }
   return choice;
 }

@@ -13,9 +13,14 @@ class vtkUnstructuredGrid;
 
 namespace hvr
 {
-/// Reads `file` as one unstructured grid. Throws hvr::CLIError (exit code 1) saying what is
-/// wrong with the file when it cannot. `notes` receives remarks for the user (which time
-/// step was read, blocks that were left out, ...).
+/// The file types ReadMeshFile reads, for messages and --help.
+const char* SupportedInputs();
+
+/// Reads `file` as one unstructured grid: VTK XML unstructured grids (.vtu, .pvtu), their
+/// collections (.vtm, .vtpd, .vtpc: the blocks are merged), legacy .vtk unstructured grids
+/// and Exodus II files (all element blocks merged, the first time step). Throws
+/// hvr::CLIError (exit code 1) saying what is wrong with the file when it cannot. `notes` receives
+/// remarks for the user (which time step was read, blocks that were left out, ...).
 vtkSmartPointer<vtkUnstructuredGrid> ReadMeshFile(const std::string& file,
   std::vector<std::string>& notes);
 
@@ -26,12 +31,22 @@ struct ScalarChoice
   std::string Name;
   bool CellData = false;
   bool Chosen = false; ///< chosen by ChooseScalars rather than named with --array
+  std::string Why;     ///< how it was chosen, for the user
+
+  /// "point array 'temperature'" and the like.
+  std::string Describe() const;
 };
 
-/// The array named `requested` (of the cell data when `cellData`), or, without a name, the
-/// active scalars. Throws hvr::CLIError when there is none or it is not a one-component
-/// numeric array.
+/// The array named `requested` (of the cell data when `cellData`). Without a name: the
+/// active scalars (of the cell data with `cellData`, else of the point data), otherwise the
+/// first one-component array of the point data, then of the cell data (only the cell data
+/// with `cellData`), that is not an id or bookkeeping array (ids, GlobalNodeId,
+/// PedigreeElementId, ObjectId, vtkOriginalCellIds, vtkGhostType, ...). Throws
+/// hvr::CLIError when there is none or the named one is not a one-component numeric array.
 ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid, const std::string& requested, bool cellData);
+
+/// Whether an array's name says it holds ids or bookkeeping rather than a field to render.
+bool IsBookkeepingArray(vtkDataArray* array);
 
 /// The array of `grid` that `choice` names (nullptr when the grid has none).
 vtkDataArray* GetScalars(vtkUnstructuredGrid* grid, const ScalarChoice& choice);

@@ -18,8 +18,13 @@ namespace
 const char* UsageText = R"(usage: hybrid-render [options]
 Data (one of):
   --dataset enzo [--cells N] [--seed K]   generated Enzo-like mesh (N approx. tets, default 1000000)
-  --input FILE                            .vtu, .pvtu or legacy .vtk unstructured grid
-  --array NAME                            scalar array to render (default: the active scalars)
+  --input FILE                            an unstructured grid: VTK XML .vtu or .pvtu, a
+                                          collection of them (.vtm, .vtpd, .vtpc: blocks are
+                                          merged), legacy .vtk, Exodus II (.e, .exo, .ex2, .exii,
+                                          .g, .gen: element blocks merged, first time step)
+  --array NAME                            scalar array to render (default: the active scalars,
+                                          else the first point, then cell, array that is not
+                                          an id or bookkeeping array; the choice is printed)
   --cell-data                             take --array from the cell data (default point data)
 Transfer function (one of; default --tf medium):
   --tf most-dense|dense|medium|light|most-light   the paper's five opacities, over the scalar range

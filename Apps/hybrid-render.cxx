@@ -132,8 +132,9 @@ struct LoadedMesh
   double DistributeSeconds = 0;
 };
 
-/// This rank's piece of the generated Enzo-like mesh.
-vtkSmartPointer<vtkUnstructuredGrid> GenerateEnzo(const RenderOptions& opt, double& distribute)
+/// The generated Enzo-like mesh: only this rank's piece when split spatially (then
+/// `split` is false), else all of it.
+vtkSmartPointer<vtkUnstructuredGrid> GenerateEnzo(const RenderOptions& opt, bool& split)
 {
   vtkNew<vtkEnzoLikeSource> src;
   if (opt.Cells > 0)
@@ -144,24 +145,20 @@ vtkSmartPointer<vtkUnstructuredGrid> GenerateEnzo(const RenderOptions& opt, doub
   {
     src->SetSeed(opt.Seed);
   }
-  if (opt.SplitMode == hvr::Split::Spatial)
+  split = opt.SplitMode != hvr::Split::Spatial;
+  if (!split)
   {
     src->UpdatePiece(Rank(), Ranks(), 0);
-    return src->GetOutput();
   }
-  src->Update();
-  vtkSmartPointer<vtkUnstructuredGrid> grid = src->GetOutput();
-  if (Ranks() > 1)
+  else
   {
-    const double t = Now();
-    grid = hvr::SplitCells(grid, Rank(), Ranks(), opt.SplitMode);
-    distribute = Now() - t;
+    src->Update();
   }
-  return grid;
+  return src->GetOutput();
 }
 
-/// This rank's piece of the input file (every rank reads the whole file and keeps its part).
-vtkSmartPointer<vtkUnstructuredGrid> ReadInput(const RenderOptions& opt, double& distribute)
+/// The whole input file (every rank reads it and keeps its part).
+vtkSmartPointer<vtkUnstructuredGrid> ReadInput(const RenderOptions& opt)
 {
   std::vector<std::string> notes;
   vtkSmartPointer<vtkUnstructuredGrid> grid = hvr::ReadMeshFile(opt.Input, notes);
@@ -172,20 +169,17 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadInput(const RenderOptions& opt, double&
       std::printf("hybrid-render: %s\n", n.c_str());
     }
   }
-  if (Ranks() > 1)
-  {
-    const double t = Now();
-    grid = hvr::SplitCells(grid, Rank(), Ranks(), opt.SplitMode);
-    distribute = Now() - t;
-  }
   return grid;
 }
 
 /// Global range of the array over all ranks ([0, 1] when empty everywhere).
 void GlobalRange(vtkDataArray* array, double range[2])
 {
-  array->GetRange(range);
-  if (array->GetNumberOfTuples() == 0)
+  if (array)
+  {
+    array->GetRange(range);
+  }
+  if (!array || array->GetNumberOfTuples() == 0)
   {
     range[0] = VTK_DOUBLE_MAX;
     range[1] = -VTK_DOUBLE_MAX;
@@ -223,18 +217,33 @@ void GlobalBounds(vtkUnstructuredGrid* grid, double bounds[6])
 void LoadMesh(const RenderOptions& opt, LoadedMesh& mesh)
 {
   const double t0 = Now();
+  bool split = true;
   if (!opt.Dataset.empty())
   {
-    mesh.Grid = GenerateEnzo(opt, mesh.DistributeSeconds);
+    mesh.Grid = GenerateEnzo(opt, split);
     mesh.Name = opt.Dataset;
   }
   else
   {
-    mesh.Grid = ReadInput(opt, mesh.DistributeSeconds);
+    mesh.Grid = ReadInput(opt);
     mesh.Name = opt.Input;
   }
-  mesh.LoadSeconds = Now() - t0 - mesh.DistributeSeconds;
+  // Chosen on the whole mesh (or on every rank's generated piece, which have the same
+  // arrays), so that every rank renders the same array.
   mesh.Scalars = hvr::ChooseScalars(mesh.Grid, opt.Array, opt.CellData);
+  if (mesh.Scalars.Chosen && Rank() == 0)
+  {
+    std::printf("hybrid-render: rendering %s (%s)\n",
+      mesh.Scalars.Describe().c_str(),
+      mesh.Scalars.Why.c_str());
+  }
+  const double t1 = Now();
+  if (split && Ranks() > 1)
+  {
+    mesh.Grid = hvr::SplitCells(mesh.Grid, Rank(), Ranks(), opt.SplitMode);
+  }
+  mesh.DistributeSeconds = Now() - t1;
+  mesh.LoadSeconds = t1 - t0;
   GlobalRange(hvr::GetScalars(mesh.Grid, mesh.Scalars), mesh.Range);
   GlobalBounds(mesh.Grid, mesh.Bounds);
   double mine = static_cast<double>(mesh.Grid->GetNumberOfCells()), all = 0;

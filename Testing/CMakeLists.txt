@@ -103,6 +103,37 @@ foreach (_case
   list(GET _p 2 _re)
   hvr_cli_case(BadFile.${_n} fail "${_re}" --input "${_in}/${_f}" ${_small})
 endforeach ()
+# The other formats (Exodus II, collections whose blocks are merged) and the array choice.
+foreach (_case
+    "Exodus.e|mesh.e|rendering point array 'temperature'.*2560 (input )?cells"
+    "Exodus.exo|mesh.exo|rendering point array 'temperature'"
+    "Multiblock|two-blocks.vtm|merged 2 blocks.*5120 (input )?cells"
+    "MultiblockMixed|mixed.vtm|left out of .* 1 vtkPolyData.*2560 (input )?cells"
+    "PartitionedDataSet|parts.vtpd|merged 2 blocks.*5120 (input )?cells"
+    "ArrayActive|appended-raw.vtu|rendering point array 'temperature' \\(the active scalars\\)"
+    "ArrayNotAnId|arrays.vtu|rendering point array 'density'.*skipped ids, GlobalNodeId"
+    "ArrayCellField|cell-field.vtu|rendering cell array 'pressure'")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(Format.${_n} ok "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+hvr_cli_case(Format.ExodusCellArray ok "mesh.e" --input "${_in}/mesh.e" --array ObjectId
+  --cell-data ${_small})
+foreach (_case
+    "NotExodus|not-exodus.e|is not an Exodus II file"
+    "OnlySurfaces|surfaces.vtm|holds no unstructured grid with cells.*2 vtkPolyData"
+    "MissingBlock|missing-block.vtm|block 1 of .*gone_1.vtu.*cannot be opened"
+    "OnlyIds|ids-only.vtu|no point or cell array to render.*ids, vtkOriginalCellIds")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(BadFile.${_n} fail "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+hvr_cli_case(BadFile.CellArrayAsPoint fail "no point array named 'pressure'.*add --cell-data"
+  --input "${_in}/cell-field.vtu" --array pressure ${_small})
 add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
 set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")

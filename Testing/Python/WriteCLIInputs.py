@@ -2,20 +2,25 @@
 # .pvtu files with appended data (raw, base64, compressed), which this VTK reads, and files
 # that hybrid-render must refuse with the reason: not XML, empty, XML of other dataset
 # types, truncated or corrupt data, a grid without cells, a .pvtu missing a piece, legacy
-# files that are not unstructured grids.
+# files that are not unstructured grids. Also the other formats it reads (Exodus II, .vtm
+# and .vtpd collections, whose blocks it merges) and grids whose arrays it must choose from
+# (no active scalars, id arrays first).
 # Usage: pvpython WriteCLIInputs.py OUTDIR
 import math
 import os
 import sys
 
-from vtkmodules.vtkCommonCore import vtkFloatArray, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkUnstructuredGrid
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkIdTypeArray, vtkIntArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import (vtkImageData, vtkMultiBlockDataSet,
+                                           vtkPartitionedDataSet, vtkUnstructuredGrid)
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
 from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
-from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter
-from vtkmodules.vtkIOXML import (vtkXMLImageDataWriter, vtkXMLPolyDataWriter,
-                                 vtkXMLUnstructuredGridWriter)
+from vtkmodules.vtkIOParallelXML import (vtkXMLPartitionedDataSetWriter,
+                                         vtkXMLPUnstructuredGridWriter)
+from vtkmodules.vtkIOExodus import vtkExodusIIWriter
+from vtkmodules.vtkIOXML import (vtkXMLImageDataWriter, vtkXMLMultiBlockDataWriter,
+                                 vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter)
 
 out = sys.argv[1]
 os.makedirs(out, exist_ok=True)
@@ -122,4 +127,72 @@ lw.SetInputData(surface.GetOutput())
 assert lw.Write() == 1
 with open(path("xml-named.vtk"), "wb") as f:
     f.write(raw)
+
+# ---- Array choice: no active scalars, ids and bookkeeping arrays before the field.
+def with_arrays(point, cell):
+    """A copy of `small` with only the given (name, kind) arrays, none active."""
+    g = vtkUnstructuredGrid()
+    g.CopyStructure(small)
+    for data, arrays, n in ((g.GetPointData(), point, g.GetNumberOfPoints()),
+                            (g.GetCellData(), cell, g.GetNumberOfCells())):
+        for name, kind in arrays:
+            a = {"id": vtkIdTypeArray, "int": vtkIntArray, "float": vtkFloatArray}[kind]()
+            a.SetName(name)
+            for i in range(n):
+                a.InsertNextValue(i if kind != "float" else math.sin(0.01 * i))
+            data.AddArray(a)
+    return g
+
+
+write_vtu(with_arrays([("ids", "int"), ("GlobalNodeId", "id"), ("density", "float")],
+                      [("ObjectId", "int")]), "arrays.vtu")
+write_vtu(with_arrays([("vtkOriginalPointIds", "id")],
+                      [("PedigreeElementId", "int"), ("pressure", "float")]), "cell-field.vtu")
+write_vtu(with_arrays([("ids", "int")], [("vtkOriginalCellIds", "id")]), "ids-only.vtu")
+
+# ---- Exodus II (the point array becomes a nodal variable: no active scalars on reading).
+ew = vtkExodusIIWriter()
+ew.SetFileName(path("mesh.e"))
+ew.SetInputData(small)
+ew.WriteAllTimeStepsOff()
+assert ew.Write() == 1
+with open(path("mesh.exo"), "wb") as f:
+    f.write(open(path("mesh.e"), "rb").read())
+with open(path("not-exodus.e"), "w") as f:
+    f.write("this is not an Exodus II file\n")
+
+# ---- Collections: blocks of unstructured grids, merged on reading.
+def shifted(grid, dx):
+    g = vtkUnstructuredGrid()
+    g.DeepCopy(grid)
+    pts = g.GetPoints()
+    for i in range(pts.GetNumberOfPoints()):
+        x, y, z = pts.GetPoint(i)
+        pts.SetPoint(i, x + dx, y, z)
+    return g
+
+
+def write_vtm(name, blocks):
+    mb = vtkMultiBlockDataSet()
+    for i, b in enumerate(blocks):
+        mb.SetBlock(i, b)
+    w = vtkXMLMultiBlockDataWriter()
+    w.SetFileName(path(name))
+    w.SetInputData(mb)
+    assert w.Write() == 1, name
+
+
+write_vtm("two-blocks.vtm", [small, shifted(small, 1.0)])
+write_vtm("mixed.vtm", [small, surface.GetOutput()])
+write_vtm("surfaces.vtm", [surface.GetOutput(), surface.GetOutput()])
+text = open(path("two-blocks.vtm")).read().replace("two-blocks_1.vtu", "gone_1.vtu")
+with open(path("missing-block.vtm"), "w") as f:
+    f.write(text)
+pd = vtkPartitionedDataSet()
+pd.SetPartition(0, small)
+pd.SetPartition(1, shifted(small, 1.0))
+w = vtkXMLPartitionedDataSetWriter()
+w.SetFileName(path("parts.vtpd"))
+w.SetInputData(pd)
+assert w.Write() == 1
 print("WriteCLIInputs: ok")
