@@ -2,6 +2,7 @@
 
 #include "HvrCLIError.h"
 #include "HvrCameraPresets.h"
+#include "HvrImageOutput.h"
 #include "HvrTransferFunctionPresets.h"
 
 #include <algorithm>
@@ -40,12 +41,14 @@ Image and sampling:
   --background r,g,b (default 0,0,0)
 Parallel (under mpiexec -n N; every rank keeps its own piece):
   --mode hybrid|object-order (default hybrid)   --threshold N|auto|inf (default auto)
+        (on one process, mode and threshold have no effect)
   --split spatial|random|none (default spatial): how cells are dealt to ranks (a generated
         dataset is generated piece by piece when spatial; files are split at load time;
         none leaves every cell on rank 0 and the other ranks empty)
 Output:
-  --output FILE.png  --stats FILE.json  --frames N (render N frames, report the last; default 1)
-  (rank 0 writes the files and prints the tables)
+  --output FILE  image; the type by the extension: .png, .jpg/.jpeg, .tif/.tiff, .bmp, .ppm
+  --stats FILE.json  --frames N (render N frames, report the last; default 1)
+  (rank 0 writes the files and prints the tables; their folders must exist)
 Comparison (benchmarks):
   --mapper hybrid|bunyk|projected-tetra   render with this mapper instead (default hybrid): VTK's
                                           vtkUnstructuredGridVolumeRayCastMapper (Bunyk, linear
@@ -361,6 +364,10 @@ void ParseOutput(const std::map<std::string, std::string>& opt, RenderOptions& o
     }
   }
   o.Output = opt.count("--output") ? opt.at("--output") : "";
+  if (!o.Output.empty() && !NewImageWriter(o.Output))
+  {
+    Bad("--output: unknown image type of '" + o.Output + "' (use " + ImageTypes() + ")");
+  }
   o.Stats = opt.count("--stats") ? opt.at("--stats") : "";
 }
 } // namespace

@@ -11,11 +11,11 @@
 #include "vtkDataArray.h"
 #include "vtkDummyController.h"
 #include "vtkEnzoLikeSource.h"
+#include "vtkImageWriter.h"
 #include "vtkMPIController.h"
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkOpenGLProjectedTetrahedraMapper.h"
-#include "vtkPNGWriter.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
@@ -30,6 +30,7 @@
 
 #include "HvrCLIError.h"
 #include "HvrCameraPresets.h"
+#include "HvrImageOutput.h"
 #include "HvrMeshInput.h"
 #include "HvrMeshSplit.h"
 #include "HvrParaViewColorMap.h"
@@ -434,7 +435,7 @@ void WriteImage(const RenderOptions& opt, Scene& scene)
   grab->ReadFrontBufferOff();
   grab->ShouldRerenderOff(); // keep the stats of the timed frame
   grab->Update();
-  vtkNew<vtkPNGWriter> writer;
+  vtkSmartPointer<vtkImageWriter> writer = hvr::NewImageWriter(opt.Output);
   writer->SetFileName(opt.Output.c_str());
   writer->SetInputConnection(grab->GetOutputPort());
   writer->Write();
@@ -447,19 +448,45 @@ void WriteImage(const RenderOptions& opt, Scene& scene)
 void PrintSummary(const RenderOptions& opt,
   const LoadedMesh& mesh,
   Scene& scene,
+  const JSON& stats,
   double renderSeconds)
 {
-  std::printf("hybrid-render: %s, %lld cells, %d x %d, %d samples per ray, tf %s, camera %s, "
-              "%d rank(s), mode %s\n",
+  // The input's cells as read; the mapper renders tetrahedra (hexahedra, wedges and
+  // pyramids split), which its statistics count as cells.total.
+  std::string cells = std::to_string(mesh.InputCells) + " input cells";
+  const auto counts = stats.find("cells");
+  if (counts != stats.end() && counts->is_object() && counts->contains("total") &&
+    counts->at("total").is_number())
+  {
+    cells += " (" + std::to_string(counts->at("total").get<long long>()) + " tetrahedra rendered)";
+  }
+  std::string mode = "mapper " + opt.Mapper;
+  if (opt.Mapper == "hybrid")
+  {
+    char threshold[32] = "auto";
+    if (opt.Threshold >= VTK_DOUBLE_MAX)
+    {
+      std::snprintf(threshold, sizeof(threshold), "inf");
+    }
+    else if (opt.Threshold >= 0)
+    {
+      std::snprintf(threshold, sizeof(threshold), "%g", opt.Threshold);
+    }
+    mode = "mode " + opt.Mode +
+      (Ranks() > 1 ? std::string(", threshold ") + threshold
+                   : std::string(" (mode and threshold have no effect on one process)"));
+  }
+  std::printf("hybrid-render: %s, %s, %d x %d, %d samples per ray, tf %s, camera %s, %d %s, %s\n",
     mesh.Name.c_str(),
-    mesh.InputCells,
+    cells.c_str(),
     opt.Width,
     opt.Height,
     opt.Samples,
     opt.TransferFunctionName().c_str(),
     opt.CameraName().c_str(),
     Ranks(),
-    Ranks() > 1 ? opt.Mode.c_str() : "serial");
+    Ranks() > 1 ? "ranks" : "rank",
+    mode.c_str());
   std::printf("load (apart from the frame): %.4f s", mesh.LoadSeconds);
   if (Ranks() > 1)
   {
@@ -512,6 +539,18 @@ void Run(const RenderOptions& opt)
   {
     throw CLIError("--mapper " + opt.Mapper + " renders on one process only", 2);
   }
+  if (Rank() == 0)
+  {
+    // Before the work: a missing folder would fail only at the end (as "out of disk space").
+    if (!opt.Output.empty())
+    {
+      hvr::CheckWritable("--output", opt.Output);
+    }
+    if (!opt.Stats.empty())
+    {
+      hvr::CheckWritable("--stats", opt.Stats);
+    }
+  }
   LoadedMesh mesh;
   LoadMesh(opt, mesh);
   Scene scene;
@@ -526,7 +565,7 @@ void Run(const RenderOptions& opt)
   {
     WriteImage(opt, scene);
   }
-  PrintSummary(opt, mesh, scene, renderSeconds);
+  PrintSummary(opt, mesh, scene, frameStats, renderSeconds);
   if (!opt.Stats.empty())
   {
     WriteStatistics(opt, mesh, scene, frameStats, renderSeconds);

@@ -35,7 +35,10 @@ foreach (_bad
     "BadCamera|--dataset;enzo;--camera;sideways|unknown preset"
     "MissingFile|--input;/nonexistent/mesh.vtu|cannot open input file"
     "BadExtension|--input;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt|unsupported file type"
-    "BadVector|--dataset;enzo;--camera-position;1,2;--focal-point;0,0,0|expected 3")
+    "BadVector|--dataset;enzo;--camera-position;1,2;--focal-point;0,0,0|expected 3"
+    "BadImageType|--dataset;enzo;--output;out.gif|unknown image type of 'out.gif'"
+    "MissingOutputFolder|--dataset;enzo;--cells;2000;--size;16x16;--output;/nonexistent/dir/x.png|--output: the folder '/nonexistent/dir' does not exist"
+    "MissingStatsFolder|--dataset;enzo;--cells;2000;--size;16x16;--stats;/nonexistent/dir/s.json|--stats: the folder '/nonexistent/dir' does not exist")
   string(REPLACE "|" ";" _parts "${_bad}")
   list(GET _parts 0 _name)
   list(GET _parts -1 _regex)
@@ -61,12 +64,16 @@ add_test(NAME HybridVolume.CLI.Inputs.Write
 set_tests_properties(HybridVolume.CLI.Inputs.Write PROPERTIES LABELS cli
   FIXTURES_SETUP cli_inputs PASS_REGULAR_EXPRESSION "WriteCLIInputs: ok")
 # hvr_cli_case(NAME ok|fail REGEX ARGS...): stdout (ok) or stderr (fail) matches REGEX, and
-# nothing printed blames "appended data".
+# nothing printed blames "appended data" (or matches HVR_CLI_NOT when set).
 function(hvr_cli_case name expect regex)
   string(REPLACE ";" "|" _args "${ARGN}")
+  set(_not "appended data")
+  if (DEFINED HVR_CLI_NOT)
+    set(_not "${HVR_CLI_NOT}")
+  endif ()
   add_test(NAME HybridVolume.CLI.${name}
     COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} "-DARGS=${_args}" -DEXPECT=${expect}
-      "-DMATCH=${regex}" "-DNOT_MATCH=appended data" -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLIRun.cmake")
+      "-DMATCH=${regex}" "-DNOT_MATCH=${_not}" -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLIRun.cmake")
   set_tests_properties(HybridVolume.CLI.${name} PROPERTIES LABELS cli TIMEOUT 300
     FIXTURES_REQUIRED cli_inputs)
 endfunction()
@@ -134,6 +141,15 @@ foreach (_case
 endforeach ()
 hvr_cli_case(BadFile.CellArrayAsPoint fail "no point array named 'pressure'.*add --cell-data"
   --input "${_in}/cell-field.vtu" --array pressure ${_small})
+# The summary line: input cells vs the tetrahedra the mapper renders (64 voxels split), and
+# on one process the mode the JSON reports, with mode/threshold said to have no effect.
+hvr_cli_case(Summary.HexCells ok "64 input cells \\([1-9][0-9][0-9]+ tetrahedra rendered\\)"
+  --input "${_in}/voxels.vtu" ${_small})
+set(HVR_CLI_NOT "mode serial")
+hvr_cli_case(Summary.OneProcessMode ok
+  "1 rank, mode hybrid \\(mode and threshold have no effect on one process\\)"
+  --dataset enzo --cells 2000 ${_small})
+unset(HVR_CLI_NOT)
 add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
 set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")

@@ -13,6 +13,7 @@ import sys
 from vtkmodules.vtkCommonCore import vtkFloatArray, vtkIdTypeArray, vtkIntArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import (vtkImageData, vtkMultiBlockDataSet,
                                            vtkPartitionedDataSet, vtkUnstructuredGrid)
+from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
 from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
@@ -195,4 +196,10 @@ w = vtkXMLPartitionedDataSetWriter()
 w.SetFileName(path("parts.vtpd"))
 w.SetInputData(pd)
 assert w.Write() == 1
+
+# ---- 64 voxels: the mapper renders them as tetrahedra.
+vox = vtkAppendFilter()
+vox.AddInputData(blob_image(5))
+vox.Update()
+write_vtu(vox.GetOutput(), "voxels.vtu")
 print("WriteCLIInputs: ok")
