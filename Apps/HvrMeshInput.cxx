@@ -158,14 +158,18 @@ std::string JoinMessages(const std::vector<std::string>& messages)
 }
 
 /// Runs the reader; throws with the reader's own messages (and what they mean) when it
-/// reported errors.
-void RunReader(vtkAlgorithm* reader, const std::string& file)
+/// reported errors. Its warnings become notes.
+void RunReader(vtkAlgorithm* reader, const std::string& file, std::vector<std::string>& notes)
 {
   ScopedCapture capture;
   reader->Update();
   const auto& errors = capture.Window->Errors;
   if (errors.empty())
   {
+    for (const auto& w : capture.Window->Warnings)
+    {
+      notes.push_back("reading " + Quoted(file) + ", VTK warned: " + w);
+    }
     return;
   }
   const std::string all = JoinMessages(errors);
@@ -342,7 +346,7 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadXMLOfType(const std::string& file,
     CheckReferencedFiles(file, type);
   }
   reader->SetFileName(file.c_str());
-  RunReader(reader, file);
+  RunReader(reader, file, notes);
   vtkDataObject* out = reader->GetOutputDataObject(0);
   if (auto* composite = vtkCompositeDataSet::SafeDownCast(out))
   {
@@ -369,7 +373,8 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadXML(const std::string& file,
 
 // ---- Legacy VTK files.
 
-vtkSmartPointer<vtkUnstructuredGrid> ReadLegacy(const std::string& file)
+vtkSmartPointer<vtkUnstructuredGrid> ReadLegacy(const std::string& file,
+  std::vector<std::string>& notes)
 {
   const std::string head = Head(file, 256);
   if (head.empty())
@@ -392,7 +397,7 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadLegacy(const std::string& file)
                                                 : "file of another kind";
     BadInput(Quoted(file) + " is not a legacy VTK unstructured grid: it is a legacy VTK " + kind);
   }
-  RunReader(reader, file);
+  RunReader(reader, file, notes);
   return reader->GetOutput();
 }
 
@@ -431,7 +436,7 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadExodus(const std::string& file,
   {
     notes.push_back("read time step 0 of " + std::to_string(steps) + " of " + Quoted(file));
   }
-  RunReader(reader, file);
+  RunReader(reader, file, notes);
   auto* composite = vtkCompositeDataSet::SafeDownCast(reader->GetOutputDataObject(0));
   if (!composite)
   {
@@ -464,7 +469,7 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadMeshFile(const std::string& file,
   }
   else if (ext == ".vtk")
   {
-    grid = ReadLegacy(file);
+    grid = ReadLegacy(file, notes);
   }
   else if (exodus.count(ext))
   {
