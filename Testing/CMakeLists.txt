@@ -43,7 +43,10 @@ foreach (_bad
     "BadCamera|--dataset;enzo;--camera;sideways|unknown preset"
     "MissingFile|--input;/nonexistent/mesh.vtu|cannot open input file"
     "BadExtension|--input;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt|unsupported file type"
-    "BadVector|--dataset;enzo;--camera-position;1,2;--focal-point;0,0,0|expected 3")
+    "BadVector|--dataset;enzo;--camera-position;1,2;--focal-point;0,0,0|expected 3"
+    "BadImageType|--dataset;enzo;--output;out.gif|unknown image type of 'out.gif'"
+    "MissingOutputFolder|--dataset;enzo;--cells;2000;--size;16x16;--output;/nonexistent/dir/x.png|--output: the folder '/nonexistent/dir' does not exist"
+    "MissingStatsFolder|--dataset;enzo;--cells;2000;--size;16x16;--stats;/nonexistent/dir/s.json|--stats: the folder '/nonexistent/dir' does not exist")
   string(REPLACE "|" ";" _parts "${_bad}")
   list(GET _parts 0 _name)
   list(GET _parts -1 _regex)
@@ -60,6 +63,104 @@ add_test(NAME HybridVolume.CLI.Render
     -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
     -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLI.cmake")
 set_tests_properties(HybridVolume.CLI.Render PROPERTIES LABELS cli TIMEOUT 600)
+
+# Input files: those hybrid-render reads (appended data, raw, base64 or compressed, .pvtu) and
+# those it refuses, each with the reason (not the old "appended data fails" hint).
+add_test(NAME HybridVolume.CLI.Inputs.Write
+  COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/WriteCLIInputs.py"
+    "${_hvr_out}/inputs")
+set_tests_properties(HybridVolume.CLI.Inputs.Write PROPERTIES LABELS cli
+  FIXTURES_SETUP cli_inputs PASS_REGULAR_EXPRESSION "WriteCLIInputs: ok")
+# hvr_cli_case(NAME ok|fail REGEX ARGS...): stdout (ok) or stderr (fail) matches REGEX, and
+# nothing printed blames "appended data" (or matches HVR_CLI_NOT when set).
+function(hvr_cli_case name expect regex)
+  string(REPLACE ";" "|" _args "${ARGN}")
+  set(_not "appended data")
+  if (DEFINED HVR_CLI_NOT)
+    set(_not "${HVR_CLI_NOT}")
+  endif ()
+  add_test(NAME HybridVolume.CLI.${name}
+    COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} "-DARGS=${_args}" -DEXPECT=${expect}
+      "-DMATCH=${regex}" "-DNOT_MATCH=${_not}" -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLIRun.cmake")
+  set_tests_properties(HybridVolume.CLI.${name} PROPERTIES LABELS cli TIMEOUT 300
+    FIXTURES_REQUIRED cli_inputs)
+endfunction()
+set(_in "${_hvr_out}/inputs")
+set(_small --size;24x24;--samples;16;--threads;2)
+foreach (_case
+    "raw|appended-raw.vtu|2560 (input )?cells"
+    "base64|appended-base64.vtu|2560 (input )?cells"
+    "zlib|appended-zlib.vtu|2560 (input )?cells"
+    "lz4|appended-lz4.vtu|2560 (input )?cells"
+    "raw-98k|appended-raw-98k.vtu|98415 (input )?cells"
+    "pvtu|appended.pvtu|[0-9]+ (input )?cells")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(Appended.${_n} ok "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+foreach (_case
+    "NotXML|not-xml.vtu|is not a VTK XML file"
+    "Empty|empty.vtu|is empty"
+    "SurfaceAsVtu|surface.vtu|is a VTK XML PolyData file.*not an unstructured grid"
+    "ImageAsVtu|image.vtu|is a VTK XML ImageData file.*not an unstructured grid"
+    "Truncated|truncated.vtu|data is truncated or corrupt.*Read 0 of"
+    "BrokenXML|broken-xml.vtu|XML is not well formed.*unclosed token"
+    "CorruptZlib|corrupt-zlib.vtu|data is truncated or corrupt.*Zlib error"
+    "NoCells|no-cells.vtu|4 points but no cells"
+    "MissingPiece|missing-piece.pvtu|piece 1 of .*missing-piece_1.vtu.*cannot be opened"
+    "LegacySurface|legacy-surface.vtk|is not a legacy VTK unstructured grid: it is a legacy VTK polydata"
+    "XMLAsLegacy|xml-named.vtk|is not a legacy VTK file.*it is a VTK XML file")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(BadFile.${_n} fail "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+# The other formats (Exodus II, collections whose blocks are merged) and the array choice.
+foreach (_case
+    "Exodus.e|mesh.e|rendering point array 'temperature'.*2560 (input )?cells"
+    "Exodus.exo|mesh.exo|rendering point array 'temperature'"
+    "Multiblock|two-blocks.vtm|merged 2 blocks.*5120 (input )?cells"
+    "MultiblockMixed|mixed.vtm|left out of .* 1 vtkPolyData.*2560 (input )?cells"
+    "PartitionedDataSet|parts.vtpd|merged 2 blocks.*5120 (input )?cells"
+    "ArrayActive|appended-raw.vtu|rendering point array 'temperature' \\(the active scalars\\)"
+    "ArrayNotAnId|arrays.vtu|rendering point array 'density'.*skipped ids, GlobalNodeId"
+    "ArrayCellField|cell-field.vtu|rendering cell array 'pressure'")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(Format.${_n} ok "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+hvr_cli_case(Format.ExodusCellArray ok "mesh.e" --input "${_in}/mesh.e" --array ObjectId
+  --cell-data ${_small})
+foreach (_case
+    "NotExodus|not-exodus.e|is not an Exodus II file"
+    "OnlySurfaces|surfaces.vtm|holds no unstructured grid with cells.*2 vtkPolyData"
+    "MissingBlock|missing-block.vtm|block 1 of .*gone_1.vtu.*cannot be opened"
+    "OnlyIds|ids-only.vtu|no point or cell array to render.*ids, vtkOriginalCellIds")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _f)
+  list(GET _p 2 _re)
+  hvr_cli_case(BadFile.${_n} fail "${_re}" --input "${_in}/${_f}" ${_small})
+endforeach ()
+hvr_cli_case(BadFile.CellArrayAsPoint fail "no point array named 'pressure'.*add --cell-data"
+  --input "${_in}/cell-field.vtu" --array pressure ${_small})
+# The summary line: input cells vs the tetrahedra the mapper renders (64 voxels split), and
+# on one process the mode the JSON reports, with mode/threshold said to have no effect.
+hvr_cli_case(Summary.HexCells ok "64 input cells \\([1-9][0-9][0-9]+ tetrahedra rendered\\)"
+  --input "${_in}/voxels.vtu" ${_small})
+set(HVR_CLI_NOT "mode serial")
+hvr_cli_case(Summary.OneProcessMode ok
+  "1 rank, mode hybrid \\(mode and threshold have no effect on one process\\)"
+  --dataset enzo --cells 2000 ${_small})
+unset(HVR_CLI_NOT)
+add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
+set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")
 
 # ---- The distributed scheme through MPI (mpiexec -n 1..4; oversubscribed on small machines).
 find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
