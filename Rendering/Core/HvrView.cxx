@@ -34,7 +34,7 @@ bool Normalize(double v[3])
 bool View::Set(const Camera& camera, int width, int height)
 {
   this->Valid = false;
-  if (width <= 0 || height <= 0)
+  if (width <= 0 || height <= 0 || width > MaxImageSize || height > MaxImageSize)
   {
     return false;
   }
@@ -79,9 +79,100 @@ bool View::Set(const Camera& camera, int width, int height)
     this->ScaleY = std::tan(camera.ViewAngle * 0.5 * 3.14159265358979323846 / 180.0);
   }
   this->ScaleX = this->ScaleY * aspect;
+  this->CenterX = camera.WindowCenter[0];
+  this->CenterY = camera.WindowCenter[1];
   this->Near = camera.Near;
   this->Far = camera.Far;
-  if (!(this->Far > this->Near) || (!this->Ortho && !(this->Near > 0)))
+  if (!(this->Far > this->Near) || (!this->Ortho && !(this->Near > 0)) ||
+    !std::isfinite(this->CenterX) || !std::isfinite(this->CenterY))
+  {
+    return false;
+  }
+  // OpenGL's depth mappings of [Near, Far] to [-1, 1].
+  const double n = this->Near, f = this->Far;
+  this->DepthA = this->Ortho ? 0.5 * (f - n) : 2.0 * f * n / (f - n);
+  this->DepthB = this->Ortho ? n + 0.5 * (f - n) : (f + n) / (f - n);
+  this->Valid = true;
+  return true;
+}
+
+bool View::SetFromMatrices(const double mv[16], const double p[16], int width, int height)
+{
+  this->Valid = false;
+  if (width <= 0 || height <= 0 || width > MaxImageSize || height > MaxImageSize)
+  {
+    return false;
+  }
+  // World -> eye must be rigid: rows Right, Up and -Dir orthonormal.
+  double rows[3][3];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      rows[r][c] = mv[4 * r + c];
+    }
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int q = 0; q < 3; ++q)
+    {
+      if (!(std::fabs(Dot(rows[r], rows[q]) - (r == q ? 1.0 : 0.0)) < 1e-9))
+      {
+        return false;
+      }
+    }
+  }
+  if (mv[12] != 0 || mv[13] != 0 || mv[14] != 0 || mv[15] != 1)
+  {
+    return false;
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    this->Right[c] = rows[0][c];
+    this->Up[c] = rows[1][c];
+    this->Dir[c] = -rows[2][c];
+  }
+  // Eye position: -R^T t.
+  for (int c = 0; c < 3; ++c)
+  {
+    this->Eye[c] = -(rows[0][c] * mv[3] + rows[1][c] * mv[7] + rows[2][c] * mv[11]);
+  }
+  // x_ndc depends on x and z only, y_ndc on y and z only.
+  if (p[1] != 0 || p[4] != 0 || p[8] != 0 || p[9] != 0 || !(p[0] != 0) || !(p[5] != 0))
+  {
+    return false;
+  }
+  this->W = width;
+  this->H = height;
+  this->ScaleX = 1.0 / p[0];
+  this->ScaleY = 1.0 / p[5];
+  if (p[12] == 0 && p[13] == 0 && p[14] == -1 && p[15] == 0 && p[3] == 0 && p[7] == 0)
+  {
+    // Perspective: x_ndc = (p0 x_e + p2 z_e) / -z_e, so a = x_e / z = (x_ndc + p2) / p0 with
+    // z = -z_e; the view depth of an NDC depth is p11 / (zndc + p10).
+    this->Ortho = false;
+    this->CenterX = p[2];
+    this->CenterY = p[6];
+    this->DepthA = -p[11];
+    this->DepthB = -p[10];
+  }
+  else if (p[12] == 0 && p[13] == 0 && p[14] == 0 && p[15] == 1 && p[2] == 0 && p[6] == 0)
+  {
+    // Orthographic: x_ndc = p0 x_e + p3, so a = (x_ndc - p3) / p0; z = -(zndc - p11) / p10.
+    this->Ortho = true;
+    this->CenterX = -p[3];
+    this->CenterY = -p[7];
+    this->DepthA = -1.0 / p[10];
+    this->DepthB = p[11] / p[10];
+  }
+  else
+  {
+    return false;
+  }
+  this->Near = this->DepthFromNDC(-1.0);
+  this->Far = this->DepthFromNDC(1.0);
+  if (!(this->ScaleX > 0) || !(this->ScaleY > 0) || !(this->Far > this->Near) ||
+    (!this->Ortho && !(this->Near > 0)) || !std::isfinite(this->Far))
   {
     return false;
   }
@@ -100,13 +191,13 @@ void View::ToView(const double world[3], double view[3]) const
 double View::ScreenX(const double v[3]) const
 {
   const double a = this->Ortho ? v[0] : v[0] / v[2];
-  return (a / this->ScaleX + 1.0) * 0.5 * this->W;
+  return (a / this->ScaleX - this->CenterX + 1.0) * 0.5 * this->W;
 }
 
 double View::ScreenY(const double v[3]) const
 {
   const double b = this->Ortho ? v[1] : v[1] / v[2];
-  return (b / this->ScaleY + 1.0) * 0.5 * this->H;
+  return (b / this->ScaleY - this->CenterY + 1.0) * 0.5 * this->H;
 }
 
 double View::LengthPerDepth(int px, int py) const
@@ -121,13 +212,13 @@ double View::LengthPerDepth(int px, int py) const
 
 double View::DepthFromNDC(double zndc) const
 {
-  const double n = this->Near, f = this->Far;
+  // Inverse of the OpenGL depth mappings: perspective DepthA / (DepthB - zndc), i.e.
+  // 2 f n / ((f + n) - zndc (f - n)); orthographic DepthB + zndc DepthA.
   if (this->Ortho)
   {
-    return n + (zndc + 1.0) * 0.5 * (f - n);
+    return this->DepthB + zndc * this->DepthA;
   }
-  // Inverse of the OpenGL perspective depth mapping.
-  return 2.0 * f * n / ((f + n) - zndc * (f - n));
+  return this->DepthA / (this->DepthB - zndc);
 }
 
 int64_t DepthSampling::FirstAtOrAfter(double z) const
