@@ -21,6 +21,8 @@ endif ()
 find_package(ParaView 5.11 REQUIRED)
 # Statistics are written as JSON (Debian: nlohmann-json3-dev, header only).
 find_package(nlohmann_json 3 REQUIRED)
+# SIMD with run-time dispatch (Debian: libhwy-dev).
+find_package(hwy REQUIRED)
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")

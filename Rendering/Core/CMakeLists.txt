@@ -1,11 +1,15 @@
 # The algorithm in plain C++ (no VTK, OpenGL or MPI types): sampler, partial composites,
 # compositor, camera/screen mapping, exact predicates, cell splitting.
 set(_hvr_core_sources
+  HvrAssess.cxx
   HvrCompositor.cxx
   HvrCostModel.cxx
   HvrFrame.cxx
   HvrParallel.cxx
   HvrPredicates.cxx
+  HvrRasterize.cxx
+  HvrRasterizeSIMD.cxx
+  HvrSampleKernel.cxx
   HvrSampler.cxx
   HvrStatistics.cxx
   HvrTetrahedralize.cxx
@@ -21,6 +25,9 @@ target_include_directories(HybridVolumeCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
 target_compile_features(HybridVolumeCore PUBLIC cxx_std_17)
 find_package(Threads REQUIRED)
 target_link_libraries(HybridVolumeCore PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
+# SIMD kernels: Google Highway (Debian libhwy-dev), compiled for several instruction sets and
+# dispatched at run time, so the default build runs on any x86-64 (and builds on aarch64).
+target_link_libraries(HybridVolumeCore PRIVATE hwy::hwy)
 # The exactness arguments (predicate error bounds, bit-identical sample positions on every
 # process) assume plain IEEE double arithmetic: no fused multiply-add contraction.
 target_compile_options(HybridVolumeCore PRIVATE -ffp-contract=off)

@@ -109,12 +109,12 @@ void AddLargeCellCost(const TetSetup& t,
   // pixels of that cell.
   for (int cy0 = r.Y0; cy0 <= r.Y1; cy0 += stride)
   {
-    const int cy1 = std::min(cy0 + stride - 1, r.Y1);
+    const int cy1 = std::min<int>(cy0 + stride - 1, r.Y1);
     const int y = (cy0 + cy1) / 2;
     const double b = view.RayB(y);
     for (int cx0 = r.X0; cx0 <= r.X1; cx0 += stride)
     {
-      const int cx1 = std::min(cx0 + stride - 1, r.X1);
+      const int cx1 = std::min<int>(cx0 + stride - 1, r.X1);
       const int x = (cx0 + cx1) / 2;
       const double a = view.RayA(x);
       const double pixels = static_cast<double>(cx1 - cx0 + 1) * (cy1 - cy0 + 1);
@@ -156,8 +156,8 @@ void AddSmallCellCost(const VisibleCell& c, const TileGrid& grid, std::vector<do
     {
       const Rect r = grid.BlockRect(by * grid.NX + bx);
       const double overlap =
-        static_cast<double>(std::min(r.X1 - 1, c.X1) - std::max(r.X0, c.X0) + 1) *
-        (std::min(r.Y1 - 1, c.Y1) - std::max(r.Y0, c.Y0) + 1);
+        static_cast<double>(std::min<int>(r.X1 - 1, c.X1) - std::max<int>(r.X0, c.X0) + 1) *
+        (std::min<int>(r.Y1 - 1, c.Y1) - std::max<int>(r.Y0, c.Y0) + 1);
       cost[by * grid.NX + bx] += SmallCellPartialCost * overlap;
     }
   }

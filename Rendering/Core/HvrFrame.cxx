@@ -156,7 +156,12 @@ void Frame::AssessCells()
   Rect all;
   all.X1 = this->W;
   all.Y1 = this->H;
-  this->Cells.Assess(*this->Mesh, *this->V, *this->TF, all, *this->For, this->Row.Cells);
+  std::string error;
+  if (!this->Cells.Assess(
+        *this->Mesh, *this->V, *this->TF, all, *this->For, this->Row.Cells, error))
+  {
+    this->Fail(error);
+  }
   const bool any = !this->Cells.Visible().empty();
   // The global depth range, and everything the later messages depend on, as minima (a
   // maximum as the minimum of the negated value): ranks agree if every minimum equals the
@@ -272,7 +277,8 @@ void Frame::AssignTiles()
       {
         cost::AddSmallCellCost(cells[i], a.Grid, work);
       }
-      else if (t.Init(*this->Mesh, this->Cells.ViewPoints(), cells[i].Id))
+      else if (t.Init(
+                 *this->Mesh, this->Cells.ViewPoints(), cells[i].Tet(), cells[i].Orientation()))
       {
         cost::AddLargeCellCost(t,
           cells[i],
@@ -345,12 +351,12 @@ void Frame::ExchangeLargeCells()
       continue;
     }
     LargeCell c;
-    const int64_t id = cells[i].Id;
-    const int64_t* ids = mesh.Tets + 4 * id;
+    const int64_t id = cells[i].Tet();
     for (int k = 0; k < 4; ++k)
     {
-      std::copy(mesh.Points + 3 * ids[k], mesh.Points + 3 * ids[k] + 3, c.Points[k]);
-      c.Scalars[k] = mesh.CellScalars ? mesh.Scalars[id] : mesh.Scalars[ids[k]];
+      const int64_t p = mesh.PointId(id, k);
+      mesh.GetPoint(p, c.Points[k]);
+      c.Scalars[k] = mesh.CellScalars ? mesh.Scalars[id] : mesh.Scalars[p];
     }
     std::fill(to.begin(), to.end(), 0);
     for (int by = cells[i].Y0 / B; by <= cells[i].Y1 / B; ++by)
@@ -420,12 +426,12 @@ void Frame::SampleLargeCells()
   all.X1 = this->W;
   all.Y1 = this->H;
   AssessStats assessed;
-  this->LargeCellSampler.Assess(cells, *this->V, *this->TF, all, *this->For, assessed);
+  std::string error;
+  this->LargeCellSampler.Assess(cells, *this->V, *this->TF, all, *this->For, assessed, error);
   SamplerOptions so = this->Options.Sampling;
   so.CellMask = nullptr;
   so.TileMask = &this->Assign.Own;
   SampleStats ss;
-  std::string error;
   if (!this->LargeCellSampler.Sample(cells,
         *this->V,
         *this->TF,

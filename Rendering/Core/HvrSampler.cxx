@@ -1,21 +1,21 @@
+// Sampler::Sample: binning the visible cells to screen tiles, and sampling each tile front to
+// back (see HvrSampler.h). Assess() is in HvrAssess.cxx, the per-cell rasterizer in
+// HvrRasterize.cxx, the per-segment sample kernel in HvrSampleKernel.cxx.
 #include "HvrSampler.h"
 
 #include "HvrGroup.h"
-#include "HvrPredicates.h"
+#include "HvrRasterize.h"
+#include "HvrSampleKernel.h"
 #include "HvrTetGeometry.h"
 #include "HvrTiles.h"
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
-#include <functional>
-#include <limits>
 #include <memory>
 #include <mutex>
 
 namespace hvr
 {
-
 void PartialImage::Clear(int w, int h)
 {
   this->Width = w;
@@ -26,25 +26,10 @@ void PartialImage::Clear(int w, int h)
 
 namespace
 {
-constexpr double Inf = std::numeric_limits<double>::infinity();
-
-struct Segment
-{
-  uint32_t Pixel; // index inside the tile
-  int32_t First, Last;
-  float Value; // scalar at sample First
-  float Slope; // scalar increment per sample
-};
-
-struct PixelState
-{
-  Partial Open;
-  float Alpha;  // opacity of the closed partials in front (this process only)
-  float Length; // world length one sample stands for
-  int32_t KMax; // last sample before opaque geometry
-  bool HasOpen;
-  bool Done;
-};
+/// Bins of depth chunks per tile at most: the chunk grows with the samples per ray beyond
+/// ChunkDepth x MaxChunks (a chunk only sets how often a tile checks for opaque rays and how
+/// finely cells are ordered front to back; the segments' storage does not depend on it).
+constexpr int64_t MaxChunks = 64;
 
 struct TilePartial
 {
@@ -52,19 +37,23 @@ struct TilePartial
   Partial P;
 };
 
+// One thread's storage for a tile at a time, kept from frame to frame.
 struct Scratch
 {
-  std::vector<Segment> Segments;
-  std::vector<Segment> Sorted;
+  std::vector<Segment> Batch, Pending, Sorted;
   std::vector<int64_t> Offsets, Cursor;
-  std::vector<PixelState> Pixels;
+  std::vector<RayState> Pixels;
+  std::vector<int32_t> LastSample;
+  std::vector<Partial> Closed;
   SampleStats Stats;
   int64_t Bytes() const
   {
     return static_cast<int64_t>(
-      (this->Segments.capacity() + this->Sorted.capacity()) * sizeof(Segment) +
+      (this->Batch.capacity() + this->Pending.capacity() + this->Sorted.capacity()) *
+        sizeof(Segment) +
       (this->Offsets.capacity() + this->Cursor.capacity()) * sizeof(int64_t) +
-      this->Pixels.capacity() * sizeof(PixelState));
+      this->Pixels.capacity() * sizeof(RayState) + this->Closed.capacity() * sizeof(Partial) +
+      this->LastSample.capacity() * sizeof(int32_t));
   }
 };
 
@@ -95,453 +84,265 @@ private:
   std::vector<Scratch*> Free;
 };
 
-// Smallest k in [lo, hi] with depth(k) >= z (hi + 1 if none), exact w.r.t. Depth().
-inline int64_t FirstAtOrAfter(const DepthSampling& ds, double z, int64_t lo, int64_t hi)
-{
-  if (!(z > ds.Depth(lo)))
-  {
-    return z <= ds.Depth(lo) ? lo : hi + 1; // NaN: none
-  }
-  if (z > ds.Depth(hi))
-  {
-    return hi + 1;
-  }
-  int64_t k = static_cast<int64_t>(std::ceil((z - ds.Begin) / ds.Step - 0.5));
-  k = std::min(std::max(k, lo), hi);
-  while (k < hi && ds.Depth(k) < z)
-  {
-    ++k;
-  }
-  while (k > lo && ds.Depth(k - 1) >= z)
-  {
-    --k;
-  }
-  return k;
-}
-
-// Largest k in [lo, hi] with depth(k) <= z (lo - 1 if none).
-inline int64_t LastAtOrBefore(const DepthSampling& ds, double z, int64_t lo, int64_t hi)
-{
-  if (!(z < ds.Depth(hi)))
-  {
-    return z >= ds.Depth(hi) ? hi : lo - 1;
-  }
-  if (z < ds.Depth(lo))
-  {
-    return lo - 1;
-  }
-  int64_t k = static_cast<int64_t>(std::floor((z - ds.Begin) / ds.Step - 0.5));
-  k = std::min(std::max(k, lo), hi);
-  while (k > lo && ds.Depth(k) > z)
-  {
-    --k;
-  }
-  while (k < hi && ds.Depth(k + 1) <= z)
-  {
-    ++k;
-  }
-  return k;
-}
-
-struct BrickContext
+// The frame-wide inputs of the tile loop.
+struct TileJob
 {
   const TetMesh* Mesh;
   const View* V;
-  const DepthSampling* DS;
-  const double* ViewPts;
-  int TX0, TY0, TW, TH; // tile rectangle
-  int64_t C0, C1;       // sample range of the chunk
+  const TransferFunction* TF;
+  const DepthSampling* Depth;
+  const SamplerOptions* Options;
+  const std::vector<VisibleCell>* Cells;
+  const double* ViewPoints;
+  Rect Region;
+  int T;          // tile edge
+  int64_t K;      // samples per chunk
+  int64_t Chunks; // chunks per tile
+  int TilesX;
+};
+} // namespace
+
+struct Sampler::Buffers
+{
+  std::vector<int64_t> BinOffsets;
+  std::vector<uint32_t> BinCells;
+  std::vector<std::vector<TilePartial>> TileOut;
+  std::unique_ptr<std::atomic<uint8_t>[]> Touched;
+  size_t TouchedSize = 0;
+  std::vector<int64_t> Cursor;
+  ScratchPool Pool;
 };
 
-// Rasterizes one cell into ray segments of the brick.
-void RasterizeCell(const BrickContext& ctx,
-  const TetSetup& t,
-  int x0,
-  int y0,
-  int x1,
-  int y1,
-  Scratch& scratch)
+Sampler::Sampler()
+  : Kept(new Buffers)
 {
-  const View& view = *ctx.V;
-  const DepthSampling& ds = *ctx.DS;
-  const bool ortho = view.Parallel();
-  for (int py = y0; py <= y1; ++py)
+}
+
+Sampler::~Sampler()
+{
+  delete this->Kept;
+}
+
+int64_t Sampler::RetainedBytes() const
+{
+  const Buffers& k = *this->Kept;
+  int64_t bytes = static_cast<int64_t>(this->Cells.capacity() * sizeof(VisibleCell) +
+    this->Points.capacity() * sizeof(double) + this->Info.capacity() * sizeof(PointInfo) +
+    this->Verdict.capacity() + k.BinOffsets.capacity() * sizeof(int64_t) +
+    k.BinCells.capacity() * sizeof(uint32_t) + k.TouchedSize);
+  for (const auto& t : k.TileOut)
   {
-    const double b = view.RayB(py);
-    for (int px = x0; px <= x1; ++px)
+    bytes += static_cast<int64_t>(t.capacity() * sizeof(TilePartial));
+  }
+  for (const auto& s : k.Pool.All)
+  {
+    bytes += s->Bytes();
+  }
+  return bytes;
+}
+
+namespace
+{
+// Sets up the tile's pixels; returns the number of pixels with nothing to sample.
+int BeginTile(const TileJob& job, const RasterTile& tile, Scratch& s)
+{
+  const View& view = *job.V;
+  const DepthSampling& depth = *job.Depth;
+  const int npix = tile.W * tile.H;
+  s.Pixels.resize(npix);
+  s.LastSample.resize(npix);
+  int done = 0;
+  for (int j = 0; j < tile.H; ++j)
+  {
+    for (int i = 0; i < tile.W; ++i)
     {
-      const uint32_t local = static_cast<uint32_t>((py - ctx.TY0) * ctx.TW + (px - ctx.TX0));
-      const PixelState& ps = scratch.Pixels[local];
-      if (ps.Done)
+      const int l = j * tile.W + i;
+      RayState& ps = s.Pixels[l];
+      const int px = tile.X0 + i, py = tile.Y0 + j;
+      ps = RayState();
+      ps.Length = static_cast<float>(view.LengthPerDepth(px, py) * depth.Step);
+      int32_t last = depth.Count - 1;
+      if (job.Options->DepthLimit)
       {
-        continue;
-      }
-      const double a = view.RayA(px);
-      double zpLo = -Inf, zpHi = Inf, zsLo = -Inf, zsHi = Inf;
-      bool possible = true;
-      for (int f = 0; f < 4; ++f)
-      {
-        const double* n = t.N[f];
-        double h0, h1;
-        if (ortho)
+        const float lim = job.Options->DepthLimit[static_cast<size_t>(py) * view.Width() + px];
+        last = static_cast<int32_t>(depth.LastAtOrBefore(lim));
+        if (last < 0)
         {
-          h0 = n[0] * a + n[1] * b - t.D[f];
-          h1 = n[2];
-        }
-        else
-        {
-          h0 = -t.D[f];
-          h1 = n[0] * a + n[1] * b + n[2];
-        }
-        const double delta = t.Delta[f];
-        if (h1 > 0)
-        {
-          const double inv = 1.0 / h1;
-          zpLo = std::max(zpLo, (-delta - h0) * inv);
-          zsLo = std::max(zsLo, (delta - h0) * inv);
-        }
-        else if (h1 < 0)
-        {
-          const double inv = 1.0 / h1;
-          zpHi = std::min(zpHi, (-delta - h0) * inv);
-          zsHi = std::min(zsHi, (delta - h0) * inv);
-        }
-        else if (h0 < -delta)
-        {
-          possible = false;
-          break;
-        }
-        else if (h0 <= delta)
-        {
-          zsLo = Inf; // the ray grazes this face's plane: nothing is sure
+          ps.Done = true;
+          ++done;
         }
       }
-      if (!possible || !(zpLo <= zpHi))
-      {
-        continue;
-      }
-      const int64_t lo = ctx.C0;
-      const int64_t hi = std::min<int64_t>(ctx.C1, ps.KMax);
-      if (lo > hi)
-      {
-        continue;
-      }
-      const int64_t kpLo = FirstAtOrAfter(ds, zpLo, lo, hi);
-      const int64_t kpHi = LastAtOrBefore(ds, zpHi, lo, hi);
-      if (kpLo > kpHi)
-      {
-        continue;
-      }
-      int64_t ksLo = 1, ksHi = 0;
-      if (zsLo <= zsHi)
-      {
-        ksLo = FirstAtOrAfter(ds, zsLo, kpLo, kpHi);
-        ksHi = LastAtOrBefore(ds, zsHi, kpLo, kpHi);
-      }
-      auto exact = [&](int64_t k)
-      {
-        ++scratch.Stats.ExactTests;
-        const double z = ds.Depth(k);
-        const double p[3] = { ortho ? a : a * z, ortho ? b : b * z, z };
-        return t.ExactInside(p);
-      };
-      // Scalar along the ray, linear in the view depth.
-      auto emit = [&](int64_t first, int64_t last)
-      {
-        double s0, slope;
-        if (t.Constant)
-        {
-          s0 = t.Value;
-          slope = 0;
-        }
-        else if (ortho)
-        {
-          const double base = t.SC + t.G[0] * a + t.G[1] * b;
-          s0 = base + t.G[2] * ds.Depth(first);
-          slope = t.G[2] * ds.Step;
-        }
-        else
-        {
-          const double g = t.G[0] * a + t.G[1] * b + t.G[2];
-          s0 = t.SC + g * ds.Depth(first);
-          slope = g * ds.Step;
-        }
-        scratch.Segments.push_back({ local,
-          static_cast<int32_t>(first),
-          static_cast<int32_t>(last),
-          static_cast<float>(s0),
-          static_cast<float>(slope) });
-      };
-      // Samples in [ksLo, ksHi] are surely inside; the others of [kpLo, kpHi] are decided one
-      // by one. They need not form an interval: a ray (nearly) inside a face plane has sample
-      // points that rounding puts on either side of it, so the cells sharing the face take
-      // alternate samples (measured: perspective rays in planes through the eye).
-      int64_t run = -1; // first sample of the run of inside samples being built
-      auto decide = [&](int64_t k, bool inside)
-      {
-        if (inside && run < 0)
-        {
-          run = k;
-        }
-        else if (!inside && run >= 0)
-        {
-          emit(run, k - 1);
-          run = -1;
-        }
-      };
-      const bool sure = ksLo <= ksHi;
-      const int64_t edge0 = sure ? ksLo - 1 : kpHi;
-      for (int64_t k = kpLo; k <= edge0; ++k)
-      {
-        decide(k, exact(k));
-      }
-      if (sure)
-      {
-        decide(ksLo, true);
-        for (int64_t k = ksHi + 1; k <= kpHi; ++k)
-        {
-          decide(k, exact(k));
-        }
-      }
-      if (run >= 0)
-      {
-        emit(run, kpHi);
-      }
+      s.LastSample[l] = last;
+    }
+  }
+  return done;
+}
+
+// Rasterizes the cells of one bin (tile, chunk) into s.Batch.
+void RasterizeBin(const TileJob& job,
+  const RasterTile& tile,
+  const uint32_t* cells,
+  int64_t n,
+  std::atomic<uint8_t>* touched,
+  Scratch& s)
+{
+  for (int64_t e = 0; e < n; ++e)
+  {
+    const VisibleCell& r = (*job.Cells)[cells[e]];
+    TetSetup setup;
+    if (!setup.Init(*job.Mesh, job.ViewPoints, r.Tet(), r.Orientation()))
+    {
+      continue;
+    }
+    RasterCell rc;
+    rc.X0 = std::max<int>(r.X0, tile.X0);
+    rc.Y0 = std::max<int>(r.Y0, tile.Y0);
+    rc.X1 = std::min<int>(r.X1, tile.X0 + tile.W - 1);
+    rc.Y1 = std::min<int>(r.Y1, tile.Y0 + tile.H - 1);
+    rc.K0 = job.Depth->FirstAtOrAfter(r.ZMin);
+    rc.K1 = job.Depth->LastAtOrBefore(r.ZMax);
+    const size_t before = s.Batch.size();
+    RasterizeCell(*job.V, *job.Depth, setup, rc, tile, s.Batch, s.Stats.ExactTests);
+    if (s.Batch.size() > before)
+    {
+      touched[cells[e]].store(1, std::memory_order_relaxed);
     }
   }
 }
-} // namespace
 
-void Sampler::Assess(const TetMesh& mesh,
-  const View& view,
-  const TransferFunction& tf,
-  const Rect& region,
-  const ParallelFor& pfor,
-  AssessStats& stats)
+// Closes the open partial of pixel `local` and moves its closed partials to `out`.
+inline void ClosePixel(const RasterTile& tile,
+  int width,
+  uint32_t local,
+  Scratch& s,
+  std::vector<TilePartial>& out,
+  bool close)
 {
-  stats = AssessStats();
-  stats.Total = mesh.NumberOfTets;
-  this->Cells.clear();
-  this->ZMin = 1;
-  this->ZMax = 0;
-  Rect reg = region;
-  reg.X0 = std::max(reg.X0, 0);
-  reg.Y0 = std::max(reg.Y0, 0);
-  reg.X1 = std::min(reg.X1, view.Width());
-  reg.Y1 = std::min(reg.Y1, view.Height());
-  this->Region = reg;
-  if (!view.IsValid() || mesh.NumberOfTets <= 0 || reg.Empty())
+  if (close)
   {
-    stats.CulledFrustum = mesh.NumberOfTets > 0 && view.IsValid() ? mesh.NumberOfTets : 0;
-    stats.Invalid = view.IsValid() ? 0 : mesh.NumberOfTets;
-    return;
+    CloseRay(s.Pixels[local], s.Closed);
   }
-  if (!mesh.Points || !mesh.Tets || !mesh.Scalars || mesh.NumberOfPoints <= 0)
+  const uint32_t gp = static_cast<uint32_t>((tile.Y0 + static_cast<int>(local) / tile.W) * width +
+    tile.X0 + static_cast<int>(local) % tile.W);
+  for (const Partial& p : s.Closed)
   {
-    stats.Invalid = stats.BadIds = mesh.NumberOfTets;
-    return;
+    out.push_back({ gp, p });
   }
+  s.Closed.clear();
+}
 
-  // Points to view space.
-  this->Points.resize(3 * static_cast<size_t>(mesh.NumberOfPoints));
-  double* vp = this->Points.data();
-  pfor(mesh.NumberOfPoints,
-    4096,
-    [&](int64_t b, int64_t e)
+// Samples the segments of s.Pending and s.Batch that start at or before sample `until`, in
+// depth order per pixel; the others stay in s.Pending. Returns the pixels that became opaque.
+int CompositeUntil(const TileJob& job,
+  const RasterTile& tile,
+  int64_t until,
+  Scratch& s,
+  std::vector<TilePartial>& out)
+{
+  const int npix = tile.W * tile.H;
+  GroupBy<Segment>(
+    npix,
+    [&](const auto& add)
     {
-      for (int64_t i = b; i < e; ++i)
+      for (const Segment& g : s.Pending)
       {
-        view.ToView(mesh.Points + 3 * i, vp + 3 * i);
+        add(g.Pixel, g);
       }
-    });
-
-  const int64_t block = 8192;
-  const int64_t nblocks = (mesh.NumberOfTets + block - 1) / block;
-  std::vector<std::vector<VisibleCell>> blockRecords(nblocks);
-  std::vector<AssessStats> blockStats(nblocks);
-  const bool ortho = view.Parallel();
-  const double sx = view.ScaleXValue(), sy = view.ScaleYValue();
-  const double nearZ = view.NearDepth(), farZ = view.FarDepth();
-
-  pfor(nblocks,
-    1,
-    [&](int64_t bb, int64_t be)
+      for (const Segment& g : s.Batch)
+      {
+        add(g.Pixel, g);
+      }
+    },
+    s.Offsets,
+    s.Sorted,
+    s.Cursor);
+  s.Pending.clear();
+  int done = 0;
+  const float stop = job.Options->TerminationOpacity;
+  for (int p = 0; p < npix; ++p)
+  {
+    Segment* list = s.Sorted.data() + s.Offsets[p];
+    const int32_t n = static_cast<int32_t>(s.Offsets[p + 1] - s.Offsets[p]);
+    RayState& ray = s.Pixels[p];
+    if (n == 0 || ray.Done)
     {
-      for (int64_t blk = bb; blk < be; ++blk)
+      continue;
+    }
+    for (int32_t i = 1; i < n; ++i)
+    {
+      const Segment g = list[i];
+      int32_t j = i - 1;
+      while (j >= 0 && list[j].First > g.First)
       {
-        auto& recs = blockRecords[blk];
-        AssessStats& st = blockStats[blk];
-        const int64_t cb = blk * block, ce = std::min(mesh.NumberOfTets, cb + block);
-        for (int64_t c = cb; c < ce; ++c)
-        {
-          const int64_t* ids = mesh.Tets + 4 * c;
-          bool bad = false;
-          for (int i = 0; i < 4; ++i)
-          {
-            bad = bad || ids[i] < 0 || ids[i] >= mesh.NumberOfPoints;
-          }
-          if (bad)
-          {
-            ++st.Invalid;
-            ++st.BadIds;
-            continue;
-          }
-          const double* v[4];
-          bool finite = true;
-          double smin = Inf, smax = -Inf;
-          for (int i = 0; i < 4; ++i)
-          {
-            v[i] = vp + 3 * ids[i];
-            finite =
-              finite && std::isfinite(v[i][0]) && std::isfinite(v[i][1]) && std::isfinite(v[i][2]);
-            if (!mesh.CellScalars)
-            {
-              const double s = mesh.Scalars[ids[i]];
-              finite = finite && std::isfinite(s);
-              smin = std::min(smin, s);
-              smax = std::max(smax, s);
-            }
-          }
-          if (mesh.CellScalars)
-          {
-            smin = smax = mesh.Scalars[c];
-            finite = finite && std::isfinite(smin);
-          }
-          if (!finite)
-          {
-            ++st.Invalid;
-            ++st.NonFinite;
-            continue;
-          }
-          if (Orient3D(v[0], v[1], v[2], v[3]) == 0)
-          {
-            ++st.Invalid;
-            ++st.Degenerate;
-            continue;
-          }
-          // Frustum: all vertices beyond one plane.
-          int outMask = 0x3f;
-          double zlo = Inf, zhi = -Inf;
-          for (int i = 0; i < 4; ++i)
-          {
-            const double x = v[i][0], y = v[i][1], z = v[i][2];
-            const double ex = ortho ? sx : sx * z, ey = ortho ? sy : sy * z;
-            int m = 0;
-            m |= (x < -ex) ? 1 : 0;
-            m |= (x > ex) ? 2 : 0;
-            m |= (y < -ey) ? 4 : 0;
-            m |= (y > ey) ? 8 : 0;
-            m |= (z < nearZ) ? 16 : 0;
-            m |= (z > farZ) ? 32 : 0;
-            outMask &= m;
-            zlo = std::min(zlo, z);
-            zhi = std::max(zhi, z);
-          }
-          if (outMask)
-          {
-            ++st.CulledFrustum;
-            continue;
-          }
-          // Screen bounds of the part in front of the near plane.
-          double bx0 = Inf, bx1 = -Inf, by0 = Inf, by1 = -Inf;
-          auto addPoint = [&](const double p[3])
-          {
-            const double X = view.ScreenX(p), Y = view.ScreenY(p);
-            bx0 = std::min(bx0, X);
-            bx1 = std::max(bx1, X);
-            by0 = std::min(by0, Y);
-            by1 = std::max(by1, Y);
-          };
-          for (int i = 0; i < 4; ++i)
-          {
-            if (ortho || v[i][2] >= nearZ)
-            {
-              addPoint(v[i]);
-            }
-          }
-          if (!ortho)
-          {
-            for (int i = 0; i < 4; ++i)
-            {
-              for (int j = i + 1; j < 4; ++j)
-              {
-                const double zi = v[i][2] - nearZ, zj = v[j][2] - nearZ;
-                if ((zi < 0) != (zj < 0))
-                {
-                  const double w = zi / (zi - zj);
-                  const double p[3] = {
-                    v[i][0] + w * (v[j][0] - v[i][0]), v[i][1] + w * (v[j][1] - v[i][1]), nearZ
-                  };
-                  addPoint(p);
-                }
-              }
-            }
-          }
-          // Pixels whose centre (i + 0.5) may be covered, with a one-pixel safety margin
-          // (the exact test decides at the border).
-          const double fx0 = std::floor(bx0 - 0.5) - 1, fx1 = std::ceil(bx1 - 0.5) + 1;
-          const double fy0 = std::floor(by0 - 0.5) - 1, fy1 = std::ceil(by1 - 0.5) + 1;
-          const int X0 = static_cast<int>(std::max<double>(fx0, reg.X0));
-          const int X1 = static_cast<int>(std::min<double>(fx1, reg.X1 - 1));
-          const int Y0 = static_cast<int>(std::max<double>(fy0, reg.Y0));
-          const int Y1 = static_cast<int>(std::min<double>(fy1, reg.Y1 - 1));
-          if (!(X0 <= X1 && Y0 <= Y1))
-          {
-            ++st.CulledFrustum;
-            continue;
-          }
-          if (!tf.AnyVisible(smin, smax))
-          {
-            ++st.CulledOpacity;
-            continue;
-          }
-          zlo = std::max(zlo, nearZ);
-          zhi = std::min(zhi, farZ);
-          // Round outwards so that the float bounds still contain every sample of the cell.
-          float flo = static_cast<float>(zlo), fhi = static_cast<float>(zhi);
-          if (static_cast<double>(flo) > zlo)
-          {
-            flo = std::nextafter(flo, -std::numeric_limits<float>::infinity());
-          }
-          if (static_cast<double>(fhi) < zhi)
-          {
-            fhi = std::nextafter(fhi, std::numeric_limits<float>::infinity());
-          }
-          recs.push_back({ c, flo, fhi, X0, Y0, X1, Y1 });
-        }
+        list[j + 1] = list[j];
+        --j;
       }
-    });
+      list[j + 1] = g;
+    }
+    int32_t ready = 0;
+    while (ready < n && list[ready].First <= until)
+    {
+      ++ready;
+    }
+    s.Stats.Samples += SampleRay(*job.TF, list, ready, stop, ray, s.Closed);
+    if (!s.Closed.empty())
+    {
+      ClosePixel(tile, job.V->Width(), static_cast<uint32_t>(p), s, out, false);
+    }
+    if (ray.Done)
+    {
+      s.LastSample[p] = -1;
+      ++done;
+      ++s.Stats.TerminatedRays;
+    }
+    else
+    {
+      s.Pending.insert(s.Pending.end(), list + ready, list + n);
+    }
+  }
+  return done;
+}
 
-  size_t total = 0;
-  for (int64_t b = 0; b < nblocks; ++b)
+// Samples one tile: its chunks front to back, each chunk's cells rasterized once.
+void SampleTile(const TileJob& job,
+  int64_t tileIndex,
+  const Sampler::Buffers& bins,
+  std::atomic<uint8_t>* touched,
+  Scratch& s,
+  std::vector<TilePartial>& out)
+{
+  const int tx = static_cast<int>(tileIndex % job.TilesX);
+  const int ty = static_cast<int>(tileIndex / job.TilesX);
+  RasterTile tile;
+  tile.X0 = job.Region.X0 + tx * job.T;
+  tile.Y0 = job.Region.Y0 + ty * job.T;
+  tile.W = std::min(job.T, job.Region.X1 - tile.X0);
+  tile.H = std::min(job.T, job.Region.Y1 - tile.Y0);
+  const int npix = tile.W * tile.H;
+  int done = BeginTile(job, tile, s);
+  tile.LastSample = s.LastSample.data();
+  s.Pending.clear();
+  const int64_t first = tileIndex * job.Chunks;
+  const int64_t S = job.Depth->Count;
+  for (int64_t c = 0; c < job.Chunks && done < npix; ++c)
   {
-    total += blockRecords[b].size();
-    const AssessStats& s = blockStats[b];
-    stats.CulledFrustum += s.CulledFrustum;
-    stats.CulledOpacity += s.CulledOpacity;
-    stats.Invalid += s.Invalid;
-    stats.BadIds += s.BadIds;
-    stats.NonFinite += s.NonFinite;
-    stats.Degenerate += s.Degenerate;
+    const int64_t b = bins.BinOffsets[first + c], e = bins.BinOffsets[first + c + 1];
+    s.Batch.clear();
+    RasterizeBin(job, tile, bins.BinCells.data() + b, e - b, touched, s);
+    s.Stats.Segments += static_cast<int64_t>(s.Batch.size());
+    if (s.Batch.empty() && s.Pending.empty())
+    {
+      continue;
+    }
+    const int64_t until = std::min(S - 1, (c + 1) * job.K - 1);
+    done += CompositeUntil(job, tile, until, s, out);
   }
-  this->Cells.reserve(total);
-  for (auto& r : blockRecords)
+  for (int p = 0; p < npix; ++p)
   {
-    this->Cells.insert(this->Cells.end(), r.begin(), r.end());
-  }
-  stats.Visible = static_cast<int64_t>(this->Cells.size());
-  double zmin = Inf, zmax = -Inf;
-  for (const auto& r : this->Cells)
-  {
-    zmin = std::min<double>(zmin, r.ZMin);
-    zmax = std::max<double>(zmax, r.ZMax);
-  }
-  if (!this->Cells.empty())
-  {
-    this->ZMin = zmin;
-    this->ZMax = zmax;
+    ClosePixel(tile, job.V->Width(), static_cast<uint32_t>(p), s, out, true);
   }
 }
+} // namespace
 
 bool Sampler::Sample(const TetMesh& mesh,
   const View& view,
@@ -555,6 +356,7 @@ bool Sampler::Sample(const TetMesh& mesh,
 {
   stats = SampleStats();
   out.Clear(view.Width(), view.Height());
+  Buffers& k = *this->Kept;
   const Rect reg = this->Region;
   const int T = TileEdge(options.TileSize);
   const std::vector<uint8_t>* cellMask = options.CellMask;
@@ -579,23 +381,31 @@ bool Sampler::Sample(const TetMesh& mesh,
   {
     return true;
   }
-  const int K = std::max(1, options.ChunkDepth);
-  const int tilesX = (reg.X1 - reg.X0 + T - 1) / T;
+  TileJob job;
+  job.Mesh = &mesh;
+  job.V = &view;
+  job.TF = &tf;
+  job.Depth = &depth;
+  job.Options = &options;
+  job.Cells = &this->Cells;
+  job.ViewPoints = this->Points.data();
+  job.Region = reg;
+  job.T = T;
+  job.K =
+    std::max<int64_t>(std::max(1, options.ChunkDepth), (depth.Count + MaxChunks - 1) / MaxChunks);
+  job.Chunks = (depth.Count + job.K - 1) / job.K;
+  job.TilesX = (reg.X1 - reg.X0 + T - 1) / T;
   const int tilesY = (reg.Y1 - reg.Y0 + T - 1) / T;
-  const int64_t chunks = (depth.Count + K - 1) / K;
-  const int64_t nbins = static_cast<int64_t>(tilesX) * tilesY * chunks;
+  const int64_t ntiles = static_cast<int64_t>(job.TilesX) * tilesY;
   const int64_t nrec = static_cast<int64_t>(this->Cells.size());
-  auto binIndex = [&](int tx, int ty, int64_t c)
-  { return (static_cast<int64_t>(ty) * tilesX + tx) * chunks + c; };
 
-  // --- Binning, parallel over cells: every (tile, depth chunk) brick lists its cells.
-  std::vector<int64_t> offsets;
-  std::vector<uint32_t> entries;
+  // --- Binning, parallel over cells: every tile lists its cells by the depth chunk of their
+  // nearest sample.
   ParallelGroupBy<uint32_t>(
     pfor,
     nrec,
     4096,
-    nbins,
+    ntiles * job.Chunks,
     [&](int64_t i, const auto& add)
     {
       const VisibleCell& r = this->Cells[i];
@@ -604,8 +414,7 @@ bool Sampler::Sample(const TetMesh& mesh,
         return;
       }
       const int64_t k0 = depth.FirstAtOrAfter(r.ZMin);
-      const int64_t k1 = depth.LastAtOrBefore(r.ZMax);
-      if (k1 < k0)
+      if (depth.LastAtOrBefore(r.ZMax) < k0)
       {
         return;
       }
@@ -613,36 +422,51 @@ bool Sampler::Sample(const TetMesh& mesh,
       {
         for (int tx = (r.X0 - reg.X0) / T; tx <= (r.X1 - reg.X0) / T; ++tx)
         {
-          for (int64_t c = k0 / K; c <= k1 / K; ++c)
-          {
-            add(binIndex(tx, ty, c), static_cast<uint32_t>(i));
-          }
+          add((static_cast<int64_t>(ty) * job.TilesX + tx) * job.Chunks + k0 / job.K,
+            static_cast<uint32_t>(i));
         }
       }
     },
-    offsets,
-    entries);
+    k.BinOffsets,
+    k.BinCells);
 
   // --- Sampling and partial compositing, parallel over tiles.
-  const int64_t ntiles = static_cast<int64_t>(tilesX) * tilesY;
-  std::vector<std::vector<TilePartial>> tileOut(ntiles);
-  std::unique_ptr<std::atomic<uint8_t>[]> cellTouched(new std::atomic<uint8_t>[nrec]);
-  for (int64_t i = 0; i < nrec; ++i)
+  k.TileOut.resize(static_cast<size_t>(ntiles));
+  if (k.TouchedSize < static_cast<size_t>(nrec))
   {
-    cellTouched[i].store(0, std::memory_order_relaxed);
+    k.Touched.reset(new std::atomic<uint8_t>[nrec]);
+    k.TouchedSize = static_cast<size_t>(nrec);
   }
-  ScratchPool pool;
-  const float termination = options.TerminationOpacity;
-  const double* viewPts = this->Points.data();
-
+  std::atomic<uint8_t>* touched = k.Touched.get();
+  pfor(nrec,
+    65536,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t i = b; i < e; ++i)
+      {
+        touched[i].store(0, std::memory_order_relaxed);
+      }
+    });
+  for (const auto& s : k.Pool.All)
+  {
+    s->Stats = SampleStats();
+  }
   pfor(ntiles,
     1,
     [&](int64_t tb, int64_t te)
     {
-      Scratch* scratch = pool.Get();
+      Scratch* scratch = k.Pool.Get();
       for (int64_t tile = tb; tile < te; ++tile)
       {
-        const int tx = static_cast<int>(tile % tilesX), ty = static_cast<int>(tile / tilesX);
+        std::vector<TilePartial>& list = k.TileOut[tile];
+        list.clear();
+        const int tx = static_cast<int>(tile % job.TilesX),
+                  ty = static_cast<int>(tile / job.TilesX);
+        const int64_t firstBin = tile * job.Chunks;
+        if (k.BinOffsets[firstBin] == k.BinOffsets[firstBin + job.Chunks])
+        {
+          continue; // no cell touches this tile
+        }
         if (tileMask)
         {
           // The mask is over the image's blocks; this tile is block (bx, by).
@@ -652,181 +476,17 @@ bool Sampler::Sample(const TetMesh& mesh,
             continue;
           }
         }
-        const int64_t firstBin = binIndex(tx, ty, 0);
-        if (offsets[firstBin] == offsets[firstBin + chunks])
-        {
-          continue; // no cell touches this tile
-        }
-        BrickContext ctx;
-        ctx.Mesh = &mesh;
-        ctx.V = &view;
-        ctx.DS = &depth;
-        ctx.ViewPts = viewPts;
-        ctx.TX0 = reg.X0 + tx * T;
-        ctx.TY0 = reg.Y0 + ty * T;
-        ctx.TW = std::min(T, reg.X1 - ctx.TX0);
-        ctx.TH = std::min(T, reg.Y1 - ctx.TY0);
-        const int npix = ctx.TW * ctx.TH;
-        scratch->Pixels.resize(npix);
-        int doneCount = 0;
-        for (int j = 0; j < ctx.TH; ++j)
-        {
-          for (int i = 0; i < ctx.TW; ++i)
-          {
-            PixelState& ps = scratch->Pixels[j * ctx.TW + i];
-            const int px = ctx.TX0 + i, py = ctx.TY0 + j;
-            ps.Open = Partial();
-            ps.HasOpen = false;
-            ps.Alpha = 0.f;
-            ps.Done = false;
-            ps.Length = static_cast<float>(view.LengthPerDepth(px, py) * depth.Step);
-            ps.KMax = depth.Count - 1;
-            if (options.DepthLimit)
-            {
-              const float lim = options.DepthLimit[static_cast<size_t>(py) * view.Width() + px];
-              ps.KMax = static_cast<int32_t>(depth.LastAtOrBefore(lim));
-              if (ps.KMax < 0)
-              {
-                ps.Done = true;
-                ++doneCount;
-              }
-            }
-          }
-        }
-        auto& outList = tileOut[tile];
-        auto closeOpen = [&](PixelState& ps, uint32_t local)
-        {
-          if (ps.HasOpen)
-          {
-            if (ps.Open.A > 0.f)
-            {
-              const uint32_t gp = static_cast<uint32_t>(
-                (ctx.TY0 + local / ctx.TW) * view.Width() + ctx.TX0 + local % ctx.TW);
-              outList.push_back({ gp, ps.Open });
-              ps.Alpha += (1.f - ps.Alpha) * ps.Open.A;
-            }
-            ps.HasOpen = false;
-          }
-        };
-        for (int64_t c = 0; c < chunks && doneCount < npix; ++c)
-        {
-          const int64_t bin = firstBin + c;
-          if (offsets[bin] == offsets[bin + 1])
-          {
-            continue;
-          }
-          ctx.C0 = c * K;
-          ctx.C1 = std::min<int64_t>(depth.Count - 1, ctx.C0 + K - 1);
-          scratch->Segments.clear();
-          for (int64_t e = offsets[bin]; e < offsets[bin + 1]; ++e)
-          {
-            const VisibleCell& r = this->Cells[entries[e]];
-            TetSetup setup;
-            if (!setup.Init(mesh, viewPts, r.Id))
-            {
-              continue;
-            }
-            const size_t before = scratch->Segments.size();
-            RasterizeCell(ctx,
-              setup,
-              std::max(r.X0, ctx.TX0),
-              std::max(r.Y0, ctx.TY0),
-              std::min(r.X1, ctx.TX0 + ctx.TW - 1),
-              std::min(r.Y1, ctx.TY0 + ctx.TH - 1),
-              *scratch);
-            if (scratch->Segments.size() > before)
-            {
-              cellTouched[entries[e]].store(1, std::memory_order_relaxed);
-            }
-          }
-          auto& segs = scratch->Segments;
-          scratch->Stats.Segments += static_cast<int64_t>(segs.size());
-          // Order the segments by pixel (counting sort), then by depth within a pixel.
-          GroupBy<Segment>(
-            npix,
-            [&](const auto& add)
-            {
-              for (const Segment& s : segs)
-              {
-                add(s.Pixel, s);
-              }
-            },
-            scratch->Offsets,
-            scratch->Sorted,
-            scratch->Cursor);
-          for (int p = 0; p < npix; ++p)
-          {
-            const int64_t b = scratch->Offsets[p];
-            const int64_t e = scratch->Offsets[p + 1];
-            if (b == e)
-            {
-              continue;
-            }
-            Segment* list = scratch->Sorted.data() + b;
-            const int32_t n = static_cast<int32_t>(e - b);
-            for (int32_t i = 1; i < n; ++i)
-            {
-              const Segment s = list[i];
-              int32_t j = i - 1;
-              while (j >= 0 && list[j].First > s.First)
-              {
-                list[j + 1] = list[j];
-                --j;
-              }
-              list[j + 1] = s;
-            }
-            PixelState& ps = scratch->Pixels[p];
-            if (ps.Done)
-            {
-              continue;
-            }
-            const float len = ps.Length;
-            for (int32_t i = 0; i < n && !ps.Done; ++i)
-            {
-              const Segment& s = list[i];
-              if (!(ps.HasOpen && s.First == ps.Open.Last + 1))
-              {
-                closeOpen(ps, static_cast<uint32_t>(p));
-                ps.Open = Partial();
-                ps.Open.First = s.First;
-                ps.HasOpen = true;
-              }
-              Partial& P = ps.Open;
-              for (int32_t k = s.First; k <= s.Last; ++k)
-              {
-                const float sv = s.Value + s.Slope * static_cast<float>(k - s.First);
-                float r, g, bb, tau;
-                tf.Lookup(sv, r, g, bb, tau);
-                const float alpha = 1.f - std::exp(-tau * len);
-                AddSample(P, r, g, bb, alpha);
-                P.Last = k;
-                ++scratch->Stats.Samples;
-                if (ps.Alpha + (1.f - ps.Alpha) * P.A >= termination)
-                {
-                  ps.Done = true;
-                  ++doneCount;
-                  ++scratch->Stats.TerminatedRays;
-                  break;
-                }
-              }
-            }
-          }
-        }
-        for (int p = 0; p < npix; ++p)
-        {
-          closeOpen(scratch->Pixels[p], static_cast<uint32_t>(p));
-        }
+        SampleTile(job, tile, k, touched, *scratch, list);
       }
-      pool.Put(scratch);
+      k.Pool.Put(scratch);
     });
 
   // --- Gather the partials per pixel (a tile lists a pixel's partials in depth order).
-  std::vector<int64_t> cursor;
   GroupBy<Partial>(
     static_cast<int64_t>(view.Width()) * view.Height(),
     [&](const auto& add)
     {
-      for (const auto& list : tileOut)
+      for (const auto& list : k.TileOut)
       {
         for (const TilePartial& tp : list)
         {
@@ -836,13 +496,12 @@ bool Sampler::Sample(const TetMesh& mesh,
     },
     out.Offsets,
     out.Partials,
-    cursor);
+    k.Cursor);
 
-  for (const auto& s : pool.All)
+  for (const auto& s : k.Pool.All)
   {
     stats.Samples += s->Stats.Samples;
     stats.Segments += s->Stats.Segments;
-    stats.Partials += s->Stats.Partials;
     stats.ExactTests += s->Stats.ExactTests;
     stats.TerminatedRays += s->Stats.TerminatedRays;
     stats.PeakSampleBytes += s->Bytes();
@@ -850,9 +509,8 @@ bool Sampler::Sample(const TetMesh& mesh,
   stats.Partials = static_cast<int64_t>(out.Partials.size());
   for (int64_t i = 0; i < nrec; ++i)
   {
-    stats.CellsSampled += cellTouched[i].load(std::memory_order_relaxed);
+    stats.CellsSampled += touched[i].load(std::memory_order_relaxed);
   }
   return true;
 }
-
 } // namespace hvr

@@ -2,17 +2,23 @@
 // per-pixel partial composites, with a bounded sample storage.
 //
 // One frame, on one process, goes
-//   Assess()   parallel over cells: cull (frustum, transfer-function opacity, invalid cells),
-//              screen bounds and depth range of the visible cells;
+//   Assess()   (HvrAssess.cxx) parallel over points: view-space coordinates, screen
+//              position, frustum outcodes and transfer-function coordinate of every point;
+//              then parallel over cells: cull (frustum, transfer-function opacity, invalid
+//              cells, cells covering no pixel centre) and record the visible cells' tight
+//              screen bounds and depth ranges, written in place (a count pass, a write pass).
 //   -- the caller fixes the depth sampling (from the local or the global depth range) --
-//   Sample()   cells are binned to screen tiles x depth chunks (parallel over cells), then
-//              parallel over tiles, each tile walks its depth chunks front to back: the cells
-//              of a chunk are rasterized in object order into ray segments (pixel, first and
-//              last sample, scalar at the first sample and its slope), the segments are
-//              ordered along each ray, sampled through the transfer function and composited
-//              into partials (parallel over pixels, tile by tile).
-// Sample storage is per thread and bounded by TileSize^2 * ChunkDepth segments whatever the
-// number of samples per ray; nothing of size W x H x S is ever allocated.
+//   Sample()   (HvrSampler.cxx) cells are binned to screen tiles by the depth chunk of their
+//              nearest sample (parallel over cells); then parallel over tiles, each tile walks
+//              its chunks front to back: the chunk's cells are rasterized once each into ray
+//              segments (pixel, first and last sample, scalar at the first sample and its
+//              slope; HvrRasterize.h), and every segment that starts within the chunk is
+//              sampled through the transfer function and composited into partials
+//              (HvrSampleKernel.h), pixel by pixel in depth order; segments starting deeper
+//              wait for their chunk. A tile stops once all its rays are opaque.
+// Sample storage is per thread and bounded by TileSize^2 x (cells along a ray) segments,
+// whatever the number of samples per ray; nothing of size W x H x S is ever allocated. The
+// sampler keeps its buffers from frame to frame.
 //
 // Exactly-once sampling: a sample point belongs to a cell iff it lies inside it according
 // to exact orientation predicates with a symbolic perturbation of the point (see
@@ -90,24 +96,45 @@ struct PartialImage
   void Clear(int w, int h);
 };
 
-/// A cell that survived the assessment: its screen bounds and depth range.
+/// A cell that survived the assessment: its screen bounds and depth range (20 bytes).
 struct VisibleCell
 {
-  int64_t Id;             ///< tetrahedron of the mesh
+  uint32_t Cell;          ///< tetrahedron of the mesh; bit 31: negatively oriented in view space
   float ZMin, ZMax;       ///< view-depth range, rounded outwards
-  int32_t X0, Y0, X1, Y1; ///< inclusive pixel bounds, clipped to the region
+  int16_t X0, Y0, X1, Y1; ///< inclusive bounds of the pixels whose centre it may cover
+  int64_t Tet() const { return static_cast<int64_t>(this->Cell & 0x7fffffffu); }
+  /// Orient3D of the vertices in mesh order: +1 or -1.
+  int Orientation() const { return (this->Cell >> 31) ? -1 : 1; }
+};
+static_assert(sizeof(VisibleCell) == 20, "a visible cell is 20 bytes");
+
+/// What the assessment knows of a point (13 bytes, kept apart from its view coordinates).
+struct PointInfo
+{
+  float X, Y;      ///< screen position (pixel centres at i + 0.5); only meaningful in front
+  float TF;        ///< transfer-function table coordinate of the point's scalar
+  uint8_t Outcode; ///< view-frustum side bits (1 left, 2 right, 4 bottom, 8 top, 16 near,
+                   ///< 32 far), 64: non-finite coordinate or scalar
 };
 
 class Sampler
 {
 public:
-  /// Cull and measure the cells. `region` restricts the image part of interest.
-  void Assess(const TetMesh& mesh,
+  Sampler();
+  ~Sampler();
+  Sampler(const Sampler&) = delete;
+  Sampler& operator=(const Sampler&) = delete;
+
+  /// Cull and measure the cells. `region` restricts the image part of interest. Returns
+  /// false (with a message, and no visible cell) for a mesh the sampler cannot index (more
+  /// than 2^31 - 1 tetrahedra on one process).
+  bool Assess(const TetMesh& mesh,
     const View& view,
     const TransferFunction& tf,
     const Rect& region,
     const ParallelFor& pfor,
-    AssessStats& stats);
+    AssessStats& stats,
+    std::string& error);
 
   /// View-depth range covered by the visible cells (empty if none: lo > hi).
   double DepthMin() const { return this->ZMin; }
@@ -131,9 +158,31 @@ public:
   /// View-space coordinates of the mesh points (3 per point) of the last Assess().
   const double* ViewPoints() const { return this->Points.data(); }
 
+  /// Bytes the sampler holds between frames (its buffers' capacities).
+  int64_t RetainedBytes() const;
+
+  struct Buffers; ///< the buffers kept from frame to frame (HvrSampler.cxx)
+
 private:
+  void ProjectPoints(const TetMesh& mesh,
+    const View& view,
+    const TransferFunction& tf,
+    const ParallelFor& pfor);
+  void CullCells(const TetMesh& mesh,
+    const View& view,
+    const TransferFunction& tf,
+    const ParallelFor& pfor,
+    AssessStats& stats);
+  void RecordCells(const TetMesh& mesh, const View& view, const ParallelFor& pfor);
+
   std::vector<VisibleCell> Cells;
   std::vector<double> Points;
+  std::vector<PointInfo> Info;
+  std::vector<uint8_t> Verdict;      ///< per tet: why it was culled, or its orientation
+  std::vector<int64_t> BlockVisible; ///< visible cells per block of tets (then offsets)
+  std::vector<AssessStats> BlockStats;
+  std::vector<double> BlockRange;
+  Buffers* Kept;
   Rect Region;
   double ZMin = 1, ZMax = 0;
 };

@@ -59,19 +59,23 @@ struct TetSetup
   bool Constant;
   float Value;
 
-  bool Init(const TetMesh& mesh, const double* viewPts, int64_t cell)
+  /// Sets up tetrahedron `cell` from the view-space points; `orientation` is the sign of
+  /// Orient3D of its vertices in mesh order if the caller knows it (0: computed here).
+  /// Returns false for a flat cell or one whose scalar gradient cannot be computed.
+  bool Init(const TetMesh& mesh, const double* viewPts, int64_t cell, int orientation = 0)
   {
     using namespace geometry;
-    const int64_t* ids = mesh.Tets + 4 * cell;
-    int64_t id[4] = { ids[0], ids[1], ids[2], ids[3] };
+    int64_t id[4];
     for (int i = 0; i < 4; ++i)
     {
+      id[i] = mesh.PointId(cell, i);
       for (int c = 0; c < 3; ++c)
       {
         this->V[i][c] = viewPts[3 * id[i] + c];
       }
     }
-    const int orient = Orient3D(this->V[0], this->V[1], this->V[2], this->V[3]);
+    const int orient =
+      orientation != 0 ? orientation : Orient3D(this->V[0], this->V[1], this->V[2], this->V[3]);
     if (orient == 0)
     {
       return false;

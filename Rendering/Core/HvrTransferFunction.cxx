@@ -59,8 +59,16 @@ bool TransferFunction::AnyVisible(double smin, double smax) const
   {
     return false;
   }
-  const float x0 = this->Coordinate(static_cast<float>(smin));
-  const float x1 = this->Coordinate(static_cast<float>(smax));
+  return this->AnyVisibleCoordinates(
+    this->Coordinate(static_cast<float>(smin)), this->Coordinate(static_cast<float>(smax)));
+}
+
+bool TransferFunction::AnyVisibleCoordinates(float x0, float x1) const
+{
+  if (this->Tau.empty())
+  {
+    return false;
+  }
   // Entries that the interpolation can touch for scalars in [smin, smax], one more on each
   // side for the rounding of the interpolated scalar.
   const int i0 = std::max(0, static_cast<int>(std::floor(x0)) - 1);

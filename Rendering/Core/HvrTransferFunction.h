@@ -55,6 +55,18 @@ public:
   /// True if some scalar in [smin, smax] has non-zero opacity (exact with respect to the
   /// interpolated table, so a culled cell never had a visible sample).
   bool AnyVisible(double smin, double smax) const;
+  /// The same for table coordinates x0 <= x1 (Coordinate() of the scalars).
+  bool AnyVisibleCoordinates(float x0, float x1) const;
+
+  /// @name The table as the SIMD kernels read it: entry i holds (r, g, b, tau) at
+  /// EntryData()[4 i ...]; Coordinate(s) = clamp((s - CoordinateOffset()) * CoordinateScale(),
+  /// 0, LastEntry()).
+  ///@{
+  const float* EntryData() const { return this->Entries.data(); }
+  float CoordinateOffset() const { return this->LoF; }
+  float CoordinateScale() const { return this->ScaleF; }
+  int LastEntry() const { return this->Last; }
+  ///@}
 
   /// True if every scalar maps to zero opacity.
   bool AllTransparent() const

@@ -1,0 +1,65 @@
+// Sampling the ray segments of one pixel through the transfer function and compositing them
+// front to back into partial composites (eq. 2): the innermost loop of the renderer.
+//
+// Sample k of a segment has the scalar s_k = Value + Slope * (k - First) (float arithmetic,
+// the same on every rank), the table colour c and attenuation tau at s_k, and the opacity
+// alpha_k = 1 - exp(-tau L) for the world length L one sample stands for. A partial goes on
+// over segments that are contiguous (the next starts one sample after the last one ended)
+// and is closed at a gap. The ray stops after the sample at which its opacity (the closed
+// partials in front, then the open one) reaches `stop`.
+//
+// SampleRayReference is the plain loop (the arithmetic of AddSample in HvrPartial.h).
+// SampleRay computes the samples' colours and opacities with SIMD (Google Highway, dispatched
+// at run time to the best instruction set of the CPU) and keeps the open partial's
+// transmittance T (alpha of the partial = 1 - T, T <- T exp(-tau L)); it differs from the
+// reference by the rounding of exp and of that product (tested: TestSampleKernel).
+#ifndef HvrSampleKernel_h
+#define HvrSampleKernel_h
+
+#include "HvrPartial.h"
+#include "HvrRasterize.h"
+#include "HvrTransferFunction.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace hvr
+{
+/// One ray's compositing state between calls.
+struct RayState
+{
+  Partial Open;     ///< the open partial, if HasOpen
+  float OpenT = 1;  ///< its transmittance (1 - Open.A)
+  float Front = 0;  ///< opacity of the ray's closed partials
+  float Length = 0; ///< world length per sample
+  bool HasOpen = false;
+  bool Done = false; ///< opaque: takes no more samples
+};
+
+/// Composites segments [0, n) of one ray (sorted by First, disjoint) behind what the ray
+/// holds; partials closed on the way (with any opacity) are appended to `closed`. Returns the
+/// number of samples taken.
+int64_t SampleRayReference(const TransferFunction& tf,
+  const Segment* segments,
+  int32_t n,
+  float stop,
+  RayState& ray,
+  std::vector<Partial>& closed);
+
+/// The same, faster.
+int64_t SampleRay(const TransferFunction& tf,
+  const Segment* segments,
+  int32_t n,
+  float stop,
+  RayState& ray,
+  std::vector<Partial>& closed);
+
+/// Closes the ray's open partial: appended to `closed` if it has any opacity, and then part
+/// of the ray's opacity in front.
+void CloseRay(RayState& ray, std::vector<Partial>& closed);
+
+/// The instruction set SampleRay runs on (e.g. "AVX3", "AVX2", "SSE4").
+const char* SampleKernelTarget();
+} // namespace hvr
+
+#endif
