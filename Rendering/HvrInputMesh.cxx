@@ -44,11 +44,13 @@ bool HvrInputMesh::ScalarRange(double range[2]) const
 bool HvrInputMesh::Changed(vtkUnstructuredGridBase* input,
   vtkDataArray* scalars,
   int cellFlag,
+  const HvrScalarSelection& selection,
   const double matrix[16]) const
 {
   return !this->Built || this->Input != input || this->InputTime != input->GetMTime() ||
     this->ScalarArray != scalars || (scalars && this->ScalarTime != scalars->GetMTime()) ||
-    this->CellFlag != cellFlag || !std::equal(matrix, matrix + 16, this->Matrix);
+    this->CellFlag != cellFlag || !(this->Selection == selection) ||
+    !std::equal(matrix, matrix + 16, this->Matrix);
 }
 
 void HvrInputMesh::Clear()
@@ -63,6 +65,7 @@ bool HvrInputMesh::Update(vtkObject* owner,
   vtkUnstructuredGridBase* input,
   vtkDataArray* scalars,
   int cellFlag,
+  const HvrScalarSelection& selection,
   vtkMatrix4x4* matrix,
   const char* arrayName)
 {
@@ -76,7 +79,7 @@ bool HvrInputMesh::Update(vtkObject* owner,
   }
   double m[16];
   vtkMatrix4x4::DeepCopy(m, matrix);
-  if (!this->Changed(input, scalars, cellFlag, m))
+  if (!this->Changed(input, scalars, cellFlag, selection, m))
   {
     return this->Valid;
   }
@@ -88,6 +91,7 @@ bool HvrInputMesh::Update(vtkObject* owner,
   this->ScalarArray = scalars;
   this->ScalarTime = scalars ? scalars->GetMTime() : 0;
   this->CellFlag = cellFlag;
+  this->Selection = selection;
   std::copy(m, m + 16, this->Matrix);
   this->Clear();
   if (input->GetNumberOfCells() == 0)
@@ -102,16 +106,26 @@ bool HvrInputMesh::Update(vtkObject* owner,
                                     : std::string("active scalars"))
         << " in the requested point or cell data.");
   }
-  else if (scalars->GetNumberOfComponents() != 1)
+  else if (scalars->GetNumberOfComponents() != 1 && !selection.Vectors)
   {
     vtkErrorWithObjectMacro(owner,
-      "Only single-component scalars can be rendered; array '"
-        << ArrayName(scalars) << "' has " << scalars->GetNumberOfComponents() << " components.");
+      "Array '" << ArrayName(scalars) << "' has " << scalars->GetNumberOfComponents()
+                << " components: choose what to render with SetVectorMode (MAGNITUDE, or "
+                   "COMPONENT and SetVectorComponent); by default only one-component arrays "
+                   "are rendered.");
+  }
+  else if (scalars->GetNumberOfComponents() != 1 && !selection.Magnitude &&
+    (selection.Component < 0 || selection.Component >= scalars->GetNumberOfComponents()))
+  {
+    vtkErrorWithObjectMacro(owner,
+      "Component " << selection.Component << " of array '" << ArrayName(scalars)
+                   << "' was asked for; it has " << scalars->GetNumberOfComponents()
+                   << " components (0 to " << scalars->GetNumberOfComponents() - 1 << ").");
   }
   else
   {
     this->CellScalars = cellFlag == 1;
-    this->Build(owner, input, scalars);
+    this->Build(owner, input, scalars, selection);
   }
   if (!this->Valid)
   {
@@ -129,10 +143,42 @@ struct SplitCounts
   int FirstUnsupported = -1;
 };
 
+// The rendered value of every tuple of `scalars`: the value of a one-component array, else
+// the magnitude (in double) or the selected component.
+std::vector<float> SelectedValues(vtkDataArray* scalars,
+  vtkIdType tuples,
+  const HvrScalarSelection& selection)
+{
+  std::vector<float> values(static_cast<size_t>(tuples));
+  const int ncomp = scalars->GetNumberOfComponents();
+  if (ncomp > 1 && selection.Magnitude)
+  {
+    for (vtkIdType i = 0; i < tuples; ++i)
+    {
+      double sum = 0;
+      for (int c = 0; c < ncomp; ++c)
+      {
+        const double v = scalars->GetComponent(i, c);
+        sum += v * v;
+      }
+      values[i] = static_cast<float>(std::sqrt(sum));
+    }
+  }
+  else
+  {
+    const int component = ncomp > 1 ? selection.Component : 0;
+    for (vtkIdType i = 0; i < tuples; ++i)
+    {
+      values[i] = static_cast<float>(scalars->GetComponent(i, component));
+    }
+  }
+  return values;
+}
+
 // Splits every 3D cell into tetrahedra (appended to tets), counting what it cannot use; with
 // cell scalars, appends each cell's scalar once per tetrahedron it made.
 void SplitCells(vtkUnstructuredGridBase* input,
-  vtkDataArray* cellScalars,
+  const float* cellScalars,
   hvr::Tetrahedralizer& split,
   std::vector<int64_t>& tets,
   std::vector<float>& tetScalars,
@@ -192,8 +238,7 @@ void SplitCells(vtkUnstructuredGridBase* input,
     const int made = split.Split(type, corner, tets);
     if (cellScalars)
     {
-      tetScalars.insert(
-        tetScalars.end(), made, static_cast<float>(cellScalars->GetComponent(c, 0)));
+      tetScalars.insert(tetScalars.end(), made, cellScalars[c]);
     }
   }
 }
@@ -221,7 +266,10 @@ void WarnAboutSkippedCells(vtkObject* owner, const SplitCounts& counts)
 }
 } // namespace
 
-void HvrInputMesh::Build(vtkObject* owner, vtkUnstructuredGridBase* input, vtkDataArray* scalars)
+void HvrInputMesh::Build(vtkObject* owner,
+  vtkUnstructuredGridBase* input,
+  vtkDataArray* scalars,
+  const HvrScalarSelection& selection)
 {
   const vtkIdType npts = input->GetNumberOfPoints();
   const vtkIdType ncells = input->GetNumberOfCells();
@@ -237,19 +285,24 @@ void HvrInputMesh::Build(vtkObject* owner, vtkUnstructuredGridBase* input, vtkDa
   {
     input->GetPoint(i, &this->Points[3 * i]);
   }
-  if (!this->CellScalars)
+  std::vector<float> cellValues;
+  if (this->CellScalars)
   {
-    this->Scalars.resize(npts);
-    for (vtkIdType i = 0; i < npts; ++i)
-    {
-      this->Scalars[i] = static_cast<float>(scalars->GetComponent(i, 0));
-    }
+    cellValues = SelectedValues(scalars, ncells, selection);
+  }
+  else
+  {
+    this->Scalars = SelectedValues(scalars, npts, selection);
   }
   hvr::Tetrahedralizer split(
     this->Points.data(), npts, this->CellScalars ? nullptr : this->Scalars.data());
   SplitCounts counts;
-  SplitCells(
-    input, this->CellScalars ? scalars : nullptr, split, this->Tets, this->Scalars, counts);
+  SplitCells(input,
+    this->CellScalars ? cellValues.data() : nullptr,
+    split,
+    this->Tets,
+    this->Scalars,
+    counts);
   this->Points.insert(this->Points.end(), split.ExtraPoints.begin(), split.ExtraPoints.end());
   if (!this->CellScalars)
   {

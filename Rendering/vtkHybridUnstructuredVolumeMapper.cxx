@@ -260,8 +260,12 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ? vtkAbstractMapper::GetScalars(
         input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag)
     : nullptr;
+  HvrScalarSelection selection;
+  selection.Vectors = this->VectorMode != DISABLED;
+  selection.Magnitude = this->VectorMode == MAGNITUDE;
+  selection.Component = this->VectorComponent;
   const bool usable =
-    in.Input.Update(this, input, scalars, cellFlag, vol->GetMatrix(), this->ArrayName);
+    in.Input.Update(this, input, scalars, cellFlag, selection, vol->GetMatrix(), this->ArrayName);
   if (in.Input.RebuildSeconds() > 0)
   {
     in.WarnedInvalid = false;
@@ -468,6 +472,8 @@ void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SamplesPerRay: " << this->SamplesPerRay << "\n";
+  os << indent << "VectorMode: " << this->VectorMode << "\n";
+  os << indent << "VectorComponent: " << this->VectorComponent << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";

@@ -31,8 +31,9 @@
  * with one warning; other 3D types are skipped with a warning. Cells with point ids out of
  * range, non-finite coordinates or scalars, or zero volume are skipped and counted.
  *
- * Scalars: one component, point or cell data, chosen as usual with ScalarMode and
- * SelectScalarArray. The camera's position, focal point, view up, view angle, parallel
+ * Scalars: point or cell data, chosen as usual with ScalarMode and SelectScalarArray; one
+ * component, or of a multi-component array its magnitude or one component (VectorMode, as in
+ * vtkSmartVolumeMapper). The camera's position, focal point, view up, view angle, parallel
  * projection/scale and clipping range are honoured (not window centre, view shear or
  * off-axis projection). The camera may be inside the mesh: rays start at the near plane.
  *
@@ -138,6 +139,32 @@ public:
   vtkGetMacro(TileSize, int);
   vtkSetClampMacro(ChunkDepth, int, 1, 65536);
   vtkGetMacro(ChunkDepth, int);
+  ///@}
+
+  enum VectorModeType
+  {
+    DISABLED = -1,
+    MAGNITUDE = 0,
+    COMPONENT = 1
+  };
+  ///@{
+  /**
+   * What is rendered of a scalar array with several components (the names and values of
+   * vtkSmartVolumeMapper's VectorMode): DISABLED (default) renders one-component arrays only
+   * (another is an error and nothing is drawn); MAGNITUDE the Euclidean norm of the
+   * components, computed in double; COMPONENT the component VectorComponent (0-based, default
+   * 0; one the array does not have is an error). A one-component array is rendered as it is
+   * in every mode (as vtkScalarsToColors maps it). The transfer functions are sampled over the
+   * range of what is rendered. ParaView's representation sets these from the lookup table's
+   * VectorMode and VectorComponent (the coloring combo box's Magnitude, X, Y, Z).
+   */
+  vtkSetClampMacro(VectorMode, int, DISABLED, COMPONENT);
+  vtkGetMacro(VectorMode, int);
+  void SetVectorModeToDisabled() { this->SetVectorMode(DISABLED); }
+  void SetVectorModeToMagnitude() { this->SetVectorMode(MAGNITUDE); }
+  void SetVectorModeToComponent() { this->SetVectorMode(COMPONENT); }
+  vtkSetClampMacro(VectorComponent, int, 0, VTK_INT_MAX);
+  vtkGetMacro(VectorComponent, int);
   ///@}
 
   /**
@@ -264,6 +291,8 @@ protected:
   ~vtkHybridUnstructuredVolumeMapper() override;
 
   int SamplesPerRay = 512;
+  int VectorMode = DISABLED;
+  int VectorComponent = 0;
   double EarlyRayTerminationOpacity = 0.999;
   int NumberOfThreads = 0;
   vtkTypeBool IntermixIntersectingGeometry = 1;

@@ -209,6 +209,24 @@ if (PVBATCH_EXECUTABLE)
   set_tests_properties(HybridVolume.Representation.Properties PROPERTIES LABELS plugin
     PASS_REGULAR_EXPRESSION "TestRepresentationProperties: ok" TIMEOUT 400)
 endif ()
+# Vector arrays (Magnitude, X, Z of a 3-component array) against the same mesh with the value
+# precomputed as a 1-component array; serial and on 2 ranks.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.VectorArrays.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVectorArrays.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/vectors-${_n}")
+    set_tests_properties(HybridVolume.Representation.VectorArrays.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 400 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestVectorArrays: ok" FAIL_REGULAR_EXPRESSION "ERR\\|")
+  endforeach ()
+endif ()
 find_program(PVSERVER_EXECUTABLE pvserver)
 if (PVSERVER_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   add_test(NAME HybridVolume.ClientServer.2

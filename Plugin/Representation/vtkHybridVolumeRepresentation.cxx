@@ -2,6 +2,7 @@
 
 #include "vtkAppendFilter.h"
 #include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataObject.h"
@@ -22,6 +23,7 @@
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <vector>
@@ -209,6 +211,16 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   mapper->SetScalarMode(association == vtkDataObject::FIELD_ASSOCIATION_CELLS
       ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
       : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  // A vector array: the lookup table's vector mode and component (the coloring combo box's
+  // Magnitude, X, Y, ...), as ParaView's Volume representation hands them to its mappers
+  // (component 0 when the components are not independent).
+  vtkColorTransferFunction* lut = this->Property->GetRGBTransferFunction(0);
+  const bool independent = this->Property->GetIndependentComponents() != 0;
+  const bool component =
+    !independent || (lut && lut->GetVectorMode() == vtkScalarsToColors::COMPONENT);
+  mapper->SetVectorMode(component ? vtkHybridUnstructuredVolumeMapper::COMPONENT
+                                  : vtkHybridUnstructuredVolumeMapper::MAGNITUDE);
+  mapper->SetVectorComponent(independent && lut ? lut->GetVectorComponent() : 0);
   mapper->SetSamplesPerRay(interactive
       ? std::min(this->InteractiveSamplesPerRay, this->StillSamplesPerRay)
       : this->StillSamplesPerRay);

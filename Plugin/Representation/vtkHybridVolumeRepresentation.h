@@ -18,7 +18,9 @@
  *
  * Coloring is the volume property shared with ParaView's Volume representation: the lookup
  * table (color), the scalar opacity function and ScalarOpacityUnitDistance of the colored
- * array. Without a colored array nothing is drawn (with a warning), as for Volume.
+ * array. Without a colored array nothing is drawn (with a warning), as for Volume. Of an
+ * array with several components the lookup table's vector mode and component are rendered
+ * (Magnitude, X, Y, ... in the coloring combo box), as Volume passes them to its mappers.
  *
  * Interactive (LOD) renders use InteractiveSamplesPerRay instead of SamplesPerRay.
  */

@@ -198,8 +198,21 @@ int TestBadInput(int argc, char* argv[])
     v->SetName("v");
     g->GetPointData()->SetScalars(v);
     scene.Render(g);
+    check(scene.Messages->Errors == 1,
+      "3-component scalars, VectorMode DISABLED: one error (" + scene.Messages->Last + ")");
+    scene.Mapper->SetVectorModeToComponent();
+    scene.Mapper->SetVectorComponent(3);
+    scene.Render(g);
     check(
-      scene.Messages->Errors == 1, "3-component scalars: one error (" + scene.Messages->Last + ")");
+      scene.Messages->Errors == 1 && scene.Messages->Last.find("Component 3") != std::string::npos,
+      "component 3 of a 3-component array: one error (" + scene.Messages->Last + ")");
+    scene.Mapper->SetVectorComponent(2);
+    const double lit = scene.Render(g);
+    check(lit > 0 && scene.Messages->Errors == 0, "component 2 of it renders");
+    scene.Mapper->SetVectorModeToMagnitude();
+    const double litMagnitude = scene.Render(g);
+    check(litMagnitude > 0 && scene.Messages->Errors == 0, "its magnitude renders");
+    scene.Mapper->SetVectorModeToDisabled();
   }
   {
     auto g = Tets(1);
