@@ -495,7 +495,13 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadMeshFile(const std::string& file,
 
 std::string ScalarChoice::Describe() const
 {
-  return std::string(this->CellData ? "cell" : "point") + " array '" + this->Name + "'";
+  std::string d = std::string(this->CellData ? "cell" : "point") + " array '" + this->Name + "'";
+  if (this->NumberOfComponents > 1)
+  {
+    d +=
+      this->Component < 0 ? " (magnitude)" : " (component " + std::to_string(this->Component) + ")";
+  }
+  return d;
 }
 
 bool IsBookkeepingArray(vtkDataArray* array)
@@ -600,7 +606,10 @@ ScalarChoice Automatic(vtkUnstructuredGrid* grid, bool cellData)
 }
 } // namespace
 
-ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid, const std::string& requested, bool cellData)
+ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid,
+  const std::string& requested,
+  bool cellData,
+  int component)
 {
   if (requested.empty())
   {
@@ -621,11 +630,21 @@ ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid, const std::string& request
             " array of that name: " + (cellData ? "drop" : "add") + " --cell-data)"
                  : ""));
   }
-  if (array->GetNumberOfComponents() != 1)
+  const int n = array->GetNumberOfComponents();
+  if (n != 1 && component < -1)
   {
-    BadInput("array '" + requested + "' has " + std::to_string(array->GetNumberOfComponents()) +
-      " components; need 1");
+    BadInput("array '" + requested + "' has " + std::to_string(n) +
+      " components; choose one with --component N (0 to " + std::to_string(n - 1) +
+      ") or --component magnitude");
   }
+  if (component >= n && component > 0)
+  {
+    BadInput("--component " + std::to_string(component) + ": array '" + requested + "' has " +
+      std::to_string(n) + (n == 1 ? " component" : " components") + " (0 to " +
+      std::to_string(n - 1) + ")");
+  }
+  choice.NumberOfComponents = n;
+  choice.Component = n > 1 ? component : 0;
   return choice;
 }
 

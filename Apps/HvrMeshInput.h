@@ -30,20 +30,32 @@ struct ScalarChoice
 {
   std::string Name;
   bool CellData = false;
+  /// Of a multi-component array (ChooseScalars' `component`): -1 its magnitude, else the
+  /// component rendered.
+  int Component = 0;
+  int NumberOfComponents = 1;
   bool Chosen = false; ///< chosen by ChooseScalars rather than named with --array
   std::string Why;     ///< how it was chosen, for the user
 
-  /// "point array 'temperature'" and the like.
+  /// "point array 'temperature'", "point array 'velocity' (magnitude)" and the like.
   std::string Describe() const;
+  /// The component of the array whose range the transfer function spans (vtkDataArray's
+  /// GetRange: -1 the magnitude).
+  int RangeComponent() const { return this->NumberOfComponents > 1 ? this->Component : 0; }
 };
 
 /// The array named `requested` (of the cell data when `cellData`). Without a name: the
 /// active scalars (of the cell data with `cellData`, else of the point data), otherwise the
 /// first one-component array of the point data, then of the cell data (only the cell data
 /// with `cellData`), that is not an id or bookkeeping array (ids, GlobalNodeId,
-/// PedigreeElementId, ObjectId, vtkOriginalCellIds, vtkGhostType, ...). Throws
-/// hvr::CLIError when there is none or the named one is not a one-component numeric array.
-ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid, const std::string& requested, bool cellData);
+/// PedigreeElementId, ObjectId, vtkOriginalCellIds, vtkGhostType, ...). `component` (of a
+/// named array): -2 one-component arrays only, -1 the magnitude of a multi-component one,
+/// k >= 0 its component k. Throws hvr::CLIError when there is none, the named one is not a
+/// one-component numeric array (without `component`) or lacks the component.
+ScalarChoice ChooseScalars(vtkUnstructuredGrid* grid,
+  const std::string& requested,
+  bool cellData,
+  int component = -2);
 
 /// Whether an array's name says it holds ids or bookkeeping rather than a field to render.
 bool IsBookkeepingArray(vtkDataArray* array);

@@ -27,6 +27,10 @@ Data (one of):
                                           else the first point, then cell, array that is not
                                           an id or bookkeeping array; the choice is printed)
   --cell-data                             take --array from the cell data (default point data)
+  --component N|magnitude                 of a multi-component --array, render component N
+                                          (0-based) or the magnitude (default: one-component
+                                          arrays only; the transfer function spans the range
+                                          of what is rendered)
 Transfer function (one of; default --tf medium):
   --tf most-dense|dense|medium|light|most-light   the paper's five opacities, over the scalar range
   --colormap FILE.json                    ParaView colour-map preset (RGBPoints, Points for opacity)
@@ -60,6 +64,7 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--seed",
   "--input",
   "--array",
+  "--component",
   "--tf",
   "--colormap",
   "--unit-distance",
@@ -190,6 +195,14 @@ void CheckCombinations(const std::map<std::string, std::string>& opt)
   {
     Bad("--camera-position and --focal-point go together");
   }
+  if (has("--component") && !has("--array"))
+  {
+    Bad("--component needs --array NAME (the multi-component array to render)");
+  }
+  if (has("--component") && has("--mapper") && opt.at("--mapper") != "hybrid")
+  {
+    Bad("--component works with --mapper hybrid only");
+  }
 }
 
 void ParseData(const std::map<std::string, std::string>& opt, RenderOptions& o)
@@ -214,6 +227,22 @@ void ParseData(const std::map<std::string, std::string>& opt, RenderOptions& o)
   }
   o.Array = get("--array");
   o.CellData = opt.count("--cell-data") > 0;
+  o.ComponentGiven = opt.count("--component") > 0;
+  if (o.ComponentGiven)
+  {
+    o.Magnitude = get("--component") == "magnitude";
+    if (!o.Magnitude)
+    {
+      const std::string c = get("--component");
+      char* end = nullptr;
+      const long long v = std::strtoll(c.c_str(), &end, 10);
+      if (c.empty() || *end != '\0' || v < 0 || v > 1 << 20)
+      {
+        Bad("--component: expected a component number (0, 1, ...) or magnitude, got '" + c + "'");
+      }
+      o.Component = static_cast<int>(v);
+    }
+  }
 }
 
 void ParseTransferFunction(const std::map<std::string, std::string>& opt, RenderOptions& o)

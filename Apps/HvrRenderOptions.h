@@ -27,6 +27,10 @@ struct RenderOptions
   std::string Input;
   std::string Array; ///< empty: choose one
   bool CellData = false;
+  /// --component: which value of a multi-component --array is rendered.
+  bool ComponentGiven = false;
+  bool Magnitude = false; ///< its magnitude
+  int Component = 0;      ///< else this component (0-based)
 
   // Transfer function: an opacity preset, or a ParaView colour map file.
   std::string OpacityPreset = "medium";

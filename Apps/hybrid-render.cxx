@@ -39,6 +39,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -173,12 +174,13 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadInput(const RenderOptions& opt)
   return grid;
 }
 
-/// Global range of the array over all ranks ([0, 1] when empty everywhere).
-void GlobalRange(vtkDataArray* array, double range[2])
+/// Global range of the array's component (-1: its magnitude) over all ranks ([0, 1] when
+/// empty everywhere).
+void GlobalRange(vtkDataArray* array, int component, double range[2])
 {
   if (array)
   {
-    array->GetRange(range);
+    array->GetRange(range, component);
   }
   if (!array || array->GetNumberOfTuples() == 0)
   {
@@ -231,7 +233,10 @@ void LoadMesh(const RenderOptions& opt, LoadedMesh& mesh)
   }
   // Chosen on the whole mesh (or on every rank's generated piece, which have the same
   // arrays), so that every rank renders the same array.
-  mesh.Scalars = hvr::ChooseScalars(mesh.Grid, opt.Array, opt.CellData);
+  mesh.Scalars = hvr::ChooseScalars(mesh.Grid,
+    opt.Array,
+    opt.CellData,
+    !opt.ComponentGiven ? -2 : (opt.Magnitude ? -1 : opt.Component));
   if (mesh.Scalars.Chosen && Rank() == 0)
   {
     std::printf("hybrid-render: rendering %s (%s)\n",
@@ -245,7 +250,7 @@ void LoadMesh(const RenderOptions& opt, LoadedMesh& mesh)
   }
   mesh.DistributeSeconds = Now() - t1;
   mesh.LoadSeconds = t1 - t0;
-  GlobalRange(hvr::GetScalars(mesh.Grid, mesh.Scalars), mesh.Range);
+  GlobalRange(hvr::GetScalars(mesh.Grid, mesh.Scalars), mesh.Scalars.RangeComponent(), mesh.Range);
   GlobalBounds(mesh.Grid, mesh.Bounds);
   double mine = static_cast<double>(mesh.Grid->GetNumberOfCells()), all = 0;
   Controller->AllReduce(&mine, &all, 1, vtkCommunicator::SUM_OP);
@@ -333,6 +338,12 @@ void BuildMapper(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
   h->SetMode(opt.Mode == "hybrid" ? vtkHybridUnstructuredVolumeMapper::HYBRID
                                   : vtkHybridUnstructuredVolumeMapper::OBJECT_ORDER);
   h->SetThreshold(opt.Threshold);
+  if (mesh.Scalars.NumberOfComponents > 1)
+  {
+    h->SetVectorMode(mesh.Scalars.Component < 0 ? vtkHybridUnstructuredVolumeMapper::MAGNITUDE
+                                                : vtkHybridUnstructuredVolumeMapper::COMPONENT);
+    h->SetVectorComponent(std::max(0, mesh.Scalars.Component));
+  }
 }
 
 void SetUpCamera(const RenderOptions& opt, const LoadedMesh& mesh, vtkCamera* cam)

@@ -158,6 +158,25 @@ hvr_cli_case(Summary.OneProcessMode ok
   "1 rank, mode hybrid \\(mode and threshold have no effect on one process\\)"
   --dataset enzo --cells 2000 ${_small})
 unset(HVR_CLI_NOT)
+# --component: a vector array's magnitude or component against the value precomputed, and the
+# bad uses of it.
+add_test(NAME HybridVolume.CLI.Component
+  COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff>
+    -DIN=${_in}/vectors.vtu -DOUT=${_hvr_out}/component
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLIComponent.cmake")
+set_tests_properties(HybridVolume.CLI.Component PROPERTIES LABELS cli TIMEOUT 300
+  FIXTURES_REQUIRED cli_inputs)
+hvr_cli_case(Component.NeedsComponent fail
+  "array 'vel' has 3 components; choose one with --component N \\(0 to 2\\) or --component magnitude"
+  --input "${_in}/vectors.vtu" --array vel ${_small})
+hvr_cli_case(Component.OutOfRange fail "--component 3: array 'vel' has 3 components \\(0 to 2\\)"
+  --input "${_in}/vectors.vtu" --array vel --component 3 ${_small})
+hvr_cli_case(Component.NotANumber fail "--component: expected a component number .* got 'y'"
+  --input "${_in}/vectors.vtu" --array vel --component y ${_small})
+hvr_cli_case(Component.NeedsArray fail "--component needs --array NAME"
+  --input "${_in}/vectors.vtu" --component 0 ${_small})
+hvr_cli_case(Component.OtherMapper fail "--component works with --mapper hybrid only"
+  --input "${_in}/vectors.vtu" --array vel --component 0 --mapper bunyk ${_small})
 add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
 set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")

@@ -202,4 +202,36 @@ vox = vtkAppendFilter()
 vox.AddInputData(blob_image(5))
 vox.Update()
 write_vtu(vox.GetOutput(), "voxels.vtu")
+# ---- A 3-component point array 'vel' and a cell array 'cvel', with their magnitudes and
+# components precomputed as 1-component double arrays (the --component references).
+def with_vectors(grid):
+    from vtkmodules.vtkCommonCore import vtkDoubleArray
+    g = vtkUnstructuredGrid()
+    g.DeepCopy(grid)
+    t = g.GetPointData().GetArray("temperature")
+    pts = g.GetPoints()
+
+    def arrays(prefix, n, value):
+        vec = vtkDoubleArray()
+        vec.SetName(prefix)
+        vec.SetNumberOfComponents(3)
+        mag, comp1 = vtkDoubleArray(), vtkDoubleArray()
+        mag.SetName(prefix + "mag")
+        comp1.SetName(prefix + "1")
+        for i in range(n):
+            v = value(i)
+            vec.InsertNextTuple3(*v)
+            mag.InsertNextValue(math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+            comp1.InsertNextValue(v[1])
+        return vec, mag, comp1
+
+    for a in arrays("vel", g.GetNumberOfPoints(),
+                    lambda i: (t.GetValue(i), 1.0 - t.GetValue(i), pts.GetPoint(i)[1] * t.GetValue(i))):
+        g.GetPointData().AddArray(a)
+    for a in arrays("cvel", g.GetNumberOfCells(), lambda c: (c % 7 / 7.0, 0.5 - c % 5 / 10.0, 0.25)):
+        g.GetCellData().AddArray(a)
+    return g
+
+
+write_vtu(with_vectors(small), "vectors.vtu")
 print("WriteCLIInputs: ok")
