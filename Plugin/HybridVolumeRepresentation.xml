@@ -153,6 +153,13 @@
                             information_only="1" number_of_elements="1">
         <Documentation>Statistics of the last render as a table (from rank 0).</Documentation>
       </StringVectorProperty>
+      <StringVectorProperty name="HybridLastFrameSummary" command="GetLastFrameSummary"
+                            information_only="1" number_of_elements="1">
+        <Documentation>
+          The last render in one line: seconds, tetrahedra, samples, ranks, load imbalance
+          (this process's renderer: in client-server mode read misc/HybridVolumeStatistics).
+        </Documentation>
+      </StringVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UnstructuredGridRepresentation">
@@ -177,6 +184,7 @@
             <Property name="HybridLogStatistics" />
             <Property name="HybridLastFrameStatistics" />
             <Property name="HybridLastFrameStatisticsTable" />
+            <Property name="HybridLastFrameSummary" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Hybrid Volume" />
@@ -192,11 +200,16 @@
          client-side object, which does not render there). -->
     <Proxy name="HybridVolumeStatistics" class="vtkHybridVolumeStatistics"
            processes="renderserver">
-      <Documentation>Statistics of the last Hybrid Volume frame rendered.</Documentation>
+      <Documentation>
+        Statistics of the last Hybrid Volume frame rendered: JSON, tables and a one-line
+        summary. Every frame's phases are also in the timer log (Tools > Timer Log).
+      </Documentation>
       <StringVectorProperty name="LastFrameStatistics" command="GetLastFrameStatistics"
                             information_only="1" number_of_elements="1" />
       <StringVectorProperty name="LastFrameStatisticsTable"
                             command="GetLastFrameStatisticsTable"
+                            information_only="1" number_of_elements="1" />
+      <StringVectorProperty name="LastFrameSummary" command="GetLastFrameSummary"
                             information_only="1" number_of_elements="1" />
     </Proxy>
   </ProxyGroup>

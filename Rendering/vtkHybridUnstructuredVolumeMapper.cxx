@@ -8,6 +8,7 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSMPTools.h"
+#include "vtkTimerLog.h"
 #include "vtkUnstructuredGridBase.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -102,6 +103,28 @@ std::string SummaryTable(const nlohmann::ordered_json& j)
     j["peak_sample_bytes"].get<double>() / 1048576.0);
   return o + line;
 }
+// One line: time, cells, samples, ranks and load imbalance of the frame.
+std::string SummaryLine(const nlohmann::ordered_json& j)
+{
+  const auto& c = j["cells"];
+  const int ranks = j["ranks"].get<int>();
+  char line[300];
+  std::snprintf(line,
+    sizeof(line),
+    "%.4f s, %lld tetrahedra (%lld sampled), %lld samples (%d per ray), %d x %d, %d %s, load "
+    "imbalance %.3f",
+    j["total_seconds"].get<double>(),
+    c["total"].get<long long>(),
+    c["sampled"].get<long long>(),
+    j["samples"].get<long long>(),
+    j["samples_per_ray"].get<int>(),
+    j["image"][0].get<int>(),
+    j["image"][1].get<int>(),
+    ranks,
+    ranks > 1 ? "ranks" : "rank",
+    j["load_imbalance"].get<double>());
+  return line;
+}
 } // namespace
 
 /// What one frame is rendered with (the result of SetUpFrame).
@@ -128,6 +151,7 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   std::string JSON;
   std::string Table;
   std::string ParallelTable;
+  std::string Summary;
   bool WarnedCamera = false;
   bool WarnedInvalid = false;
 };
@@ -208,6 +232,11 @@ const char* vtkHybridUnstructuredVolumeMapper::GetLastFrameStatisticsTable()
   return this->Internal->Table.c_str();
 }
 
+const char* vtkHybridUnstructuredVolumeMapper::GetLastFrameSummary()
+{
+  return this->Internal->Summary.c_str();
+}
+
 double vtkHybridUnstructuredVolumeMapper::GetLastFrameSeconds()
 {
   return this->Internal->FrameSeconds;
@@ -238,10 +267,13 @@ void vtkHybridUnstructuredVolumeMapper::GetLastImage(vtkFloatArray* out)
 void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   const double tStart = Now();
+  // The frame in ParaView's Timer Log (vtkTimerLog), its phases inserted by ReportFrame.
+  vtkTimerLogScope frameEvent("Hybrid Volume: frame");
   Internals& in = *this->Internal;
   in.JSON.clear();
   in.Table.clear();
   in.ParallelTable.clear();
+  in.Summary.clear();
   const bool parallel = this->Controller && this->Controller->GetNumberOfProcesses() > 1;
   if (!ren || !vol || !vol->GetProperty())
   {
@@ -462,9 +494,28 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
   in.JSON = frame.dump(2) + "\n";
   in.Table = SummaryTable(frame);
   in.ParallelTable = hvr::StatisticsTable(in.Result.Stats);
+  in.Summary = SummaryLine(frame);
+  // The steps were timed by the core: their durations go into this process's timer log,
+  // inside the frame's event (ParaView's Timer Log shows every process's, pvserver ranks
+  // too), then the frame's summary.
+  if (frame["prepare_seconds"].get<double>() > 0)
+  {
+    vtkTimerLog::InsertTimedEvent(
+      "Hybrid Volume: prepare input", frame["prepare_seconds"].get<double>(), 0);
+  }
+  for (const auto& p : frame["phases"].items())
+  {
+    vtkTimerLog::InsertTimedEvent(
+      ("Hybrid Volume: " + p.key()).c_str(), p.value().get<double>(), 0);
+  }
+  vtkTimerLog::InsertTimedEvent(
+    ("Hybrid Volume: summary: " + in.Summary).c_str(), in.FrameSeconds, 0);
   if (this->LogStatistics && in.Result.Stats.Rank == 0)
   {
-    vtkOutputWindowDisplayText((in.Table + "\n" + in.ParallelTable).c_str());
+    // The per-rank table only in parallel: on one process it repeats the phases.
+    const bool parallel = in.Result.Stats.PerRank.size() > 1;
+    vtkOutputWindowDisplayText(
+      (in.Table + (parallel ? "\n" + in.ParallelTable : std::string())).c_str());
   }
 }
 

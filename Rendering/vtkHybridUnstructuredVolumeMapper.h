@@ -43,7 +43,11 @@
  * (environment variable or vtkSMPTools::SetBackend to a parallel backend) is kept.
  *
  * Every render records statistics (GetLastFrameStatistics: JSON with the per-phase times,
- * cell counts, samples, partials and peak sample storage).
+ * cell counts, samples, partials and peak sample storage; GetLastFrameSummary: one line) and
+ * puts them into vtkTimerLog, which ParaView shows in Tools > Timer Log: an event
+ * "Hybrid Volume: frame" (start and end of Render()) holding one inserted event per phase,
+ * "Hybrid Volume: assess" and so on with the phase's seconds, then
+ * "Hybrid Volume: summary: ..." (the summary line). Every rank logs its own phases.
  *
  * Parallel rendering: with a controller of more than one process, Render() is collective
  * (every rank must call it for the same frame, with the same camera and viewport size). Each
@@ -198,10 +202,17 @@ public:
    */
   const char* GetLastFrameStatisticsTable();
 
+  /**
+   * One line on the last render: seconds, tetrahedra (and how many were sampled), samples,
+   * image size, ranks and load imbalance. Empty before the first render.
+   */
+  const char* GetLastFrameSummary();
+
   ///@{
   /**
    * When on, every render prints its statistics table (and, in parallel, the per-rank table)
-   * on rank 0 through vtkOutputWindow. Default off.
+   * on rank 0 through vtkOutputWindow. Default off (the timer log has the phases of every
+   * frame, GetLastFrameSummary the last one).
    */
   vtkSetMacro(LogStatistics, bool);
   vtkGetMacro(LogStatistics, bool);

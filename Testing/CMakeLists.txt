@@ -246,6 +246,24 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       PASS_REGULAR_EXPRESSION "TestVectorArrays: ok" FAIL_REGULAR_EXPRESSION "ERR\\|")
   endforeach ()
 endif ()
+# The statistics in ParaView's timer log (every phase of every rank) and the one-line summary
+# from Python; serial and on 2 ranks.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.Statistics.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestStatistics.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" ${_n})
+    set_tests_properties(HybridVolume.Representation.Statistics.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestStatistics: ok")
+  endforeach ()
+endif ()
 find_program(PVSERVER_EXECUTABLE pvserver)
 if (PVSERVER_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   add_test(NAME HybridVolume.ClientServer.2

@@ -210,15 +210,18 @@ def setup_display(args, src, view):
 _STATISTICS = []
 
 
-def last_frame_statistics(table=False):
+def last_frame_statistics(table=False, summary=False):
     """Statistics of the last Hybrid Volume frame, from the rendering processes' rank 0
-    (also through a client-server connection): a dict (JSON), or the text tables."""
+    (also through a client-server connection): a dict (JSON), the text tables, or the
+    one-line summary (time, tetrahedra, samples, ranks, load imbalance)."""
     if not _STATISTICS:
         _STATISTICS.append(servermanager.misc.HybridVolumeStatistics())
     proxy = _STATISTICS[0]
     proxy.UpdatePropertyInformation()
     if table:
         return proxy.GetPropertyValue("LastFrameStatisticsTable")
+    if summary:
+        return proxy.GetPropertyValue("LastFrameSummary")
     text = proxy.GetPropertyValue("LastFrameStatistics")
     return json.loads(text) if text else None
 

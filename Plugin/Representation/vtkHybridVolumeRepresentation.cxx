@@ -15,6 +15,7 @@
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOutlineSource.h"
 #include "vtkPVLODVolume.h"
@@ -369,14 +370,21 @@ const char* vtkHybridVolumeRepresentation::GetLastFrameStatistics()
 const char* vtkHybridVolumeRepresentation::GetLastFrameStatisticsTable()
 {
   const char* table = this->Mapper->GetLastFrameStatisticsTable();
-  const char* parallel = this->Mapper->GetLastParallelStatisticsTable();
+  const char* perRank = this->Mapper->GetLastParallelStatisticsTable();
   this->StatisticsTable = table ? table : "";
-  if (parallel && *parallel)
+  // The per-rank table has a column on one process too, where it would repeat the phases.
+  vtkMultiProcessController* controller = this->Mapper->GetController();
+  if (perRank && *perRank && controller && controller->GetNumberOfProcesses() > 1)
   {
     this->StatisticsTable += "\n";
-    this->StatisticsTable += parallel;
+    this->StatisticsTable += perRank;
   }
   return this->StatisticsTable.c_str();
+}
+
+const char* vtkHybridVolumeRepresentation::GetLastFrameSummary()
+{
+  return this->Mapper->GetLastFrameSummary();
 }
 
 vtkHybridUnstructuredVolumeMapper* vtkHybridVolumeRepresentation::GetMapper()

@@ -92,8 +92,17 @@ public:
    */
   const char* GetLastFrameStatistics();
 
-  /** Human-readable statistics table of the last render (per rank in parallel). */
+  /**
+   * Human-readable statistics table of the last render: phases and counters, and in
+   * parallel the per-rank table.
+   */
   const char* GetLastFrameStatisticsTable();
+
+  /**
+   * One line on the last render (seconds, tetrahedra, samples, ranks, load imbalance; see
+   * the mapper). Every frame's phases are also in vtkTimerLog (ParaView's Tools > Timer Log).
+   */
+  const char* GetLastFrameSummary();
 
   /** The mapper, for VTK-level access (statistics, last image). */
   vtkHybridUnstructuredVolumeMapper* GetMapper();

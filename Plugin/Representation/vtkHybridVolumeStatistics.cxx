@@ -34,6 +34,13 @@ const char* vtkHybridVolumeStatistics::GetLastFrameStatisticsTable()
   return this->Table.c_str();
 }
 
+const char* vtkHybridVolumeStatistics::GetLastFrameSummary()
+{
+  vtkHybridVolumeRepresentation* r = LastRendered();
+  this->Summary = r ? r->GetLastFrameSummary() : "";
+  return this->Summary.c_str();
+}
+
 void vtkHybridVolumeStatistics::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

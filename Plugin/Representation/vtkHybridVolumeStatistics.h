@@ -29,6 +29,8 @@ public:
   const char* GetLastFrameStatistics();
   /** The same as tables (frame phases and counters; per rank in parallel). */
   const char* GetLastFrameStatisticsTable();
+  /** The same in one line (seconds, tetrahedra, samples, ranks, load imbalance). */
+  const char* GetLastFrameSummary();
 
   /** Called by a representation that is about to render. */
   static void SetLastRendered(vtkHybridVolumeRepresentation* representation);
@@ -40,6 +42,7 @@ protected:
 private:
   std::string JSON;
   std::string Table;
+  std::string Summary;
   vtkHybridVolumeStatistics(const vtkHybridVolumeStatistics&) = delete;
   void operator=(const vtkHybridVolumeStatistics&) = delete;
 };

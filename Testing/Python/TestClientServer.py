@@ -67,5 +67,17 @@ check(stats is not None and stats["ranks"] == ranks and len(stats["per_rank"]) =
       "statistics from %d server ranks: ranks %s, load imbalance %s"
       % (ranks, stats and stats["ranks"], stats and stats["load_imbalance"]))
 check(os.path.isfile(png), "wrote " + png)
+# Tools > Timer Log: every server rank's log holds the frame's phases.
+from paraview.modules.vtkRemotingCore import vtkPVSession, vtkPVTimerInformation  # noqa: E402
+timers = vtkPVTimerInformation()
+timers.SetLogThreshold(0)
+servermanager.ActiveConnection.Session.GatherInformation(vtkPVSession.RENDER_SERVER, timers, 0)
+logs = [timers.GetLog(i) or "" for i in range(timers.GetNumberOfLogs())]
+with_phases = sum("Hybrid Volume: sample_small_cells" in log for log in logs)
+check(len(logs) == ranks and with_phases == ranks,
+      "the server's timer logs (%d) have the frame's phases on %d rank(s)" % (len(logs), with_phases))
+summary = R.last_frame_statistics(summary=True)
+check("%d ranks" % ranks in summary or (ranks == 1 and "1 rank" in summary),
+      "the summary line from the server: %s" % summary)
 Disconnect()
 sys.exit(1 if failures else 0)
