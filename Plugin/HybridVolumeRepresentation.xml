@@ -57,6 +57,31 @@
           same setting as the Volume representation's).
         </Documentation>
       </DoubleVectorProperty>
+      <!-- Display settings of other representations that reach this one through the
+           shared properties: Opacity (honoured), Specular and the Volume representation's
+           separate opacity array (warned about once: not supported). -->
+      <DoubleVectorProperty name="Opacity" command="SetOpacity"
+                            default_values="1" number_of_elements="1">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Styling > Opacity: scales the opacity function (0.5: half the attenuation, as if
+          the unit distance were doubled; 0: nothing is drawn).
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" command="SetSpecular"
+                            default_values="0" number_of_elements="1">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          Lighting > Specular: Hybrid Volume does not shade; a value above 0 is warned about.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="UseSeparateOpacityArray" command="SetUseSeparateOpacityArray"
+                         default_values="0" number_of_elements="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          The Volume representation's separate opacity array: not supported (warned about).
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="Position" command="SetPosition"
                             default_values="0 0 0" number_of_elements="3">
         <DoubleRangeDomain name="range" />
@@ -87,9 +112,10 @@
           <Entry text="Object order" value="0" />
         </EnumerationDomain>
         <Documentation>
-          Hybrid: small cells are sampled where they live, large cells are sent to the ranks
-          owning the image tiles they cover. Object order: every cell is sampled on its own
-          rank (the baseline).
+          Parallel only (several pvserver or pvbatch ranks; no effect on one process, where
+          every cell is sampled where it is). Hybrid: small cells are sampled where they
+          live, large cells are sent to the ranks owning the image tiles they cover. Object
+          order: every cell is sampled on its own rank (the baseline).
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="HybridSamplesPerRay" command="SetSamplesPerRay"
@@ -113,8 +139,9 @@
                          number_of_elements="1">
         <BooleanDomain name="bool" />
         <Documentation>
-          Choose the large-cell threshold from a cost model each frame (object order unless
-          the hybrid scheme is predicted clearly faster).
+          Parallel only (no effect on one process). Choose the large-cell threshold of the
+          Hybrid mode from a cost model each frame (object order unless the hybrid scheme is
+          predicted clearly faster).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="HybridCellSizeThreshold" command="SetCellSizeThreshold"
@@ -122,8 +149,9 @@
                             number_of_elements="1">
         <DoubleRangeDomain name="range" min="0" />
         <Documentation>
-          A cell is large when it covers more than this many estimated samples (0: every
-          cell is large, pure image order).
+          Parallel only (no effect on one process). In the Hybrid mode a cell is large (sent
+          to the ranks owning its image tiles) when it covers more than this many estimated
+          samples (0: every cell is large, pure image order).
         </Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
@@ -171,13 +199,15 @@
           <Exception name="Input" />
           <Exception name="Visibility" />
         </ShareProperties>
+        <!-- Opacity and Specular are the Surface representation's (Styling, Lighting). -->
+        <ShareProperties subproxy="SurfaceRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+        </ShareProperties>
         <ExposedProperties>
           <PropertyGroup label="Hybrid Volume">
-            <Property name="HybridMode" />
             <Property name="HybridSamplesPerRay" />
             <Property name="HybridInteractiveSamplesPerRay" />
-            <Property name="HybridAutomaticThreshold" />
-            <Property name="HybridCellSizeThreshold" />
             <Property name="HybridNumberOfThreads" />
             <Property name="ScalarOpacityUnitDistance"
                       exposed_name="HybridScalarOpacityUnitDistance" />
@@ -185,6 +215,15 @@
             <Property name="HybridLastFrameStatistics" />
             <Property name="HybridLastFrameStatisticsTable" />
             <Property name="HybridLastFrameSummary" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                       property="Representation" value="Hybrid Volume" />
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Hybrid Volume: Parallel (no effect on one process)">
+            <Property name="HybridMode" />
+            <Property name="HybridAutomaticThreshold" />
+            <Property name="HybridCellSizeThreshold" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Hybrid Volume" />

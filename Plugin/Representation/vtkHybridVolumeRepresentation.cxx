@@ -222,6 +222,11 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   mapper->SetVectorMode(component ? vtkHybridUnstructuredVolumeMapper::COMPONENT
                                   : vtkHybridUnstructuredVolumeMapper::MAGNITUDE);
   mapper->SetVectorComponent(independent && lut ? lut->GetVectorComponent() : 0);
+  // Opacity scales the opacity function: under the mapper's attenuation convention that is
+  // the unit distance divided by it.
+  this->Property->SetScalarOpacityUnitDistance(
+    this->Opacity > 0 ? this->UnitDistance / this->Opacity : VTK_DOUBLE_MAX);
+  this->WarnAboutIgnoredSettings();
   mapper->SetSamplesPerRay(interactive
       ? std::min(this->InteractiveSamplesPerRay, this->StillSamplesPerRay)
       : this->StillSamplesPerRay);
@@ -261,6 +266,42 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
     mapper->SetInputDataObject(toRender);
   }
   this->Actor->SetEnableLOD(0);
+}
+
+void vtkHybridVolumeRepresentation::WarnAboutIgnoredSettings()
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool root = !controller || controller->GetLocalProcessId() == 0;
+  if (this->Specular > 0 && !this->WarnedSpecular && root)
+  {
+    vtkWarningMacro("Hybrid Volume does not shade: Lighting > Specular (and the other lighting "
+                    "settings) have no effect on it.");
+  }
+  this->WarnedSpecular = this->Specular > 0;
+  if (this->UseSeparateOpacityArray && !this->WarnedSeparateOpacity && root)
+  {
+    vtkWarningMacro("Hybrid Volume does not support a separate opacity array (Use Separate "
+                    "Opacity Array is ignored): the opacity comes from the colored array "
+                    "through its opacity function.");
+  }
+  this->WarnedSeparateOpacity = this->UseSeparateOpacityArray;
+}
+
+void vtkHybridVolumeRepresentation::SetOpacity(double opacity)
+{
+  // Render-time settings: no Modified(), which would re-execute the representation.
+  this->Opacity = std::min(1.0, std::max(0.0, opacity));
+}
+
+void vtkHybridVolumeRepresentation::SetScalarOpacityUnitDistance(double distance)
+{
+  this->UnitDistance = distance;
+  this->Superclass::SetScalarOpacityUnitDistance(distance);
+}
+
+void vtkHybridVolumeRepresentation::SetSpecular(double specular)
+{
+  this->Specular = specular;
 }
 
 void vtkHybridVolumeRepresentation::SetEmptyGridArray(const char* name, bool cells)
@@ -399,6 +440,8 @@ void vtkHybridVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SamplesPerRay: " << this->StillSamplesPerRay << "\n";
   os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
   os << indent << "CellSizeThreshold: " << this->CellSizeThreshold << "\n";
+  os << indent << "Opacity: " << this->Opacity << "\n";
+  os << indent << "Specular: " << this->Specular << "\n";
   os << indent << "Mapper:\n";
   this->Mapper->PrintSelf(os, indent.GetNextIndent());
 }

@@ -86,6 +86,31 @@ public:
   bool GetLogStatistics();
   ///@}
 
+  ///@{
+  /**
+   * Styling > Opacity (the display's Opacity, shared with the Surface representation): a
+   * global scale in [0, 1] of the scalar opacity function. Default 1: the function as it is.
+   * With the opacity function's values taken as attenuation per ScalarOpacityUnitDistance
+   * (see the mapper), a scale s is the same as the unit distance divided by s; 0 draws
+   * nothing.
+   */
+  void SetOpacity(double opacity);
+  vtkGetMacro(Opacity, double);
+  ///@}
+
+  /**
+   * ScalarOpacityUnitDistance (shared with the Volume representation); the volume property
+   * gets it divided by Opacity.
+   */
+  void SetScalarOpacityUnitDistance(double distance);
+
+  /**
+   * Lighting > Specular (shared with the Surface representation). Hybrid Volume does not
+   * shade (no lighting of any kind): a value above 0 is warned about once when rendering.
+   * Default 0.
+   */
+  void SetSpecular(double specular);
+
   /**
    * Statistics of the last render as JSON (see the mapper); on rank 0 they include the
    * parallel per-rank statistics and the load imbalance. Empty before the first render.
@@ -118,6 +143,11 @@ protected:
 
   /** Array selection, scalar mode, samples (still or interactive), threshold. */
   void UpdateMapperParameters(bool interactive);
+  /**
+   * Warns once (on rank 0) about display settings that this representation does not honour
+   * (Specular, a separate opacity array).
+   */
+  void WarnAboutIgnoredSettings();
   /** EmptyGrid (no cells) carrying an empty array `name` (none when null). */
   void SetEmptyGridArray(const char* name, bool cells);
 
@@ -131,6 +161,11 @@ protected:
   double CellSizeThreshold = 1000;
   bool WarnedNoArray = false;
   bool WarnedMissingArray = false;
+  double Opacity = 1;
+  double UnitDistance = 1;
+  double Specular = 0;
+  bool WarnedSpecular = false;
+  bool WarnedSeparateOpacity = false;
   std::string StatisticsTable;
 
 private:

@@ -6,7 +6,12 @@
 #     undoing the edit gives the first picture back exactly;
 #   - Solid Color (no array) draws nothing and does not crash;
 #   - interactive (LOD) renders use the interactive samples per ray, still renders the full;
-#   - Mode reaches the renderer; the statistics proxy answers.
+#   - Mode reaches the renderer; the statistics proxy answers;
+#   - Styling > Opacity scales the opacity function (0.5 changes the picture as a doubled
+#     unit distance would, within 1/255: the same tables; 1 gives the first picture back
+#     exactly; 0 draws nothing); Lighting > Specular and Use Separate Opacity Array are warned
+#     about once each (not supported);
+#   - the parallel-only settings say so in the panel (their group's label, documentation).
 # Usage: pvbatch TestRepresentationProperties.py PLUGIN EXAMPLE_DIR OUTDIR
 import os
 import sys
@@ -135,6 +140,64 @@ empty = shot()
 check(maxdiff(empty, [round(c) for c in background]) <= 1, "Solid Color draws nothing")
 ColorBy(display, ("POINTS", "density"))
 check(maxdiff(shot(), base) == 0, "coloring by density again gives the first picture")
+
+# Styling > Opacity: a global scale of the opacity function.
+check(display.Opacity == 1.0, "Opacity defaults to 1")
+display.Opacity = 0.5
+half = shot()
+d = maxdiff(half, base)
+check(d > 20, "Opacity 0.5 changes the picture (max %d/255)" % d)
+display.Opacity = 1.0
+display.ScalarOpacityUnitDistance = unit * 2
+d = maxdiff(shot(), half)
+check(d <= 1, "Opacity 0.5 is the opacity function halved: the unit distance doubled (max %d/255)" % d)
+display.ScalarOpacityUnitDistance = unit
+check(maxdiff(shot(), base) == 0, "Opacity 1 gives the first picture back exactly")
+display.Opacity = 0.0
+d = maxdiff(shot(), [round(c) for c in background])
+check(d <= 1, "Opacity 0 draws nothing (max %d/255 from the background)" % d)
+display.Opacity = 1.0
+
+# Settings it does not honour are warned about once (on the rendering rank 0).
+from vtkmodules.vtkCommonCore import vtkCommand  # noqa: E402
+
+rep = display.GetClientSideObject().GetActiveRepresentation()
+messages = []
+
+
+class Catcher:
+    def __call__(self, obj, event, data):
+        messages.append(data)
+
+
+catcher = Catcher()
+catcher.CallDataType = 13  # VTK_STRING: the warning's text
+observer = rep.AddObserver(vtkCommand.WarningEvent, catcher)
+display.Specular = 0.5
+shot()
+shot()
+check(len([m for m in messages if "Specular" in m]) == 1,
+      "Specular above 0: one warning in two renders (%s)" % messages)
+display.Specular = 0.0
+messages.clear()
+display.UseSeparateOpacityArray = 1
+shot()
+shot()
+check(len([m for m in messages if "separate opacity array" in m]) == 1,
+      "Use Separate Opacity Array: one warning in two renders (%s)" % messages)
+display.UseSeparateOpacityArray = 0
+check(maxdiff(shot(), base) == 0, "without them, the first picture")
+rep.RemoveObserver(observer)
+
+# Mode and the cell-size threshold do nothing on one process: the panel says so.
+groups = [display.SMProxy.GetPropertyGroup(i) for i in range(display.SMProxy.GetNumberOfPropertyGroups())]
+parallel = [g for g in groups if g.GetXMLLabel() and "no effect on one process" in g.GetXMLLabel()]
+names = [parallel[0].GetProperty(i).GetXMLName() for i in range(parallel[0].GetNumberOfProperties())] if parallel else []
+check(names == ["HybridMode", "HybridAutomaticThreshold", "HybridCellSizeThreshold"],
+      "the group 'Hybrid Volume: Parallel (no effect on one process)' holds Mode and the thresholds (%s)" % names)
+for name in ("HybridMode", "HybridAutomaticThreshold", "HybridCellSizeThreshold"):
+    doc = display.GetProperty(name).SMProperty.GetDocumentation().GetDescription()
+    check("no effect on one process" in " ".join(doc.split()), "%s's documentation says it (%r...)" % (name, doc[:40]))
 
 # A partitioned dataset collection of the same mesh renders the same picture.
 pdc = ConvertToPartitionedDataSetCollection(Input=src)
