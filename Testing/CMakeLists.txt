@@ -21,6 +21,23 @@ if (PVBATCH_EXECUTABLE)
     ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:HybridVolume>"
     PASS_REGULAR_EXPRESSION "rendered 6000 cells" FAIL_REGULAR_EXPRESSION "Plugin load failed|ERR\\|")
 endif ()
+# The example takes hybrid-render's --size WxH as well as W H, and refuses other forms.
+if (PVBATCH_EXECUTABLE)
+  set(_hvr_example "${PROJECT_SOURCE_DIR}/Examples/pvbatch/render_hybrid_volume.py")
+  add_test(NAME HybridVolume.Example.Size.WxH
+    COMMAND "${PVBATCH_EXECUTABLE}" "${_hvr_example}" --plugin "${_hvr_plugin}" --cells 6000
+      --samples 32 --size 64x48)
+  add_test(NAME HybridVolume.Example.Size.W_H
+    COMMAND "${PVBATCH_EXECUTABLE}" "${_hvr_example}" --plugin "${_hvr_plugin}" --cells 6000
+      --samples 32 --size 64 48)
+  set_tests_properties(HybridVolume.Example.Size.WxH HybridVolume.Example.Size.W_H PROPERTIES
+    LABELS plugin TIMEOUT 300 PASS_REGULAR_EXPRESSION "rendered 6000 cells, Hybrid Volume, 64 x 48")
+  add_test(NAME HybridVolume.Example.Size.Bad
+    COMMAND "${PVBATCH_EXECUTABLE}" "${_hvr_example}" --plugin "${_hvr_plugin}" --cells 6000
+      --size 64by48)
+  set_tests_properties(HybridVolume.Example.Size.Bad PROPERTIES LABELS plugin TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "--size: expected WxH or W H \\(positive integers\\), got '64by48'")
+endif ()
 if (PARAVIEW_EXECUTABLE)
   add_test(NAME HybridVolume.PluginLoad.GUI
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume

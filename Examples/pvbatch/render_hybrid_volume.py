@@ -52,7 +52,8 @@ def parse_args(argv=None):
     p.add_argument("--camera", choices=CAMERAS, default="zoom-out")
     p.add_argument("--tf", choices=sorted(OPACITY_PEAKS), default="medium", help="opacity preset (default medium)")
     p.add_argument("--unit-distance", type=float, help="ScalarOpacityUnitDistance (default: ParaView's)")
-    p.add_argument("--size", type=int, nargs=2, default=(512, 512), metavar=("W", "H"))
+    p.add_argument("--size", nargs="+", default=["512x512"], metavar="WxH",
+                   help="image size as WxH (hybrid-render's form) or W H (default 512x512)")
     p.add_argument("--frames", type=int, default=1, help="renders to time (default 1)")
     p.add_argument("--screenshot", help="PNG to write")
     p.add_argument("--stats", help="JSON to write: frame times and, for Hybrid Volume, the renderer's statistics")
@@ -60,7 +61,21 @@ def parse_args(argv=None):
     p.add_argument("--fxaa", action="store_true",
                    help="keep ParaView's FXAA anti-aliasing (off by default here: in parallel ParaView applies it "
                         "to each rank's image before compositing, which smears the edges of the ranks' tiles)")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    args.size = parse_size(p, args.size)
+    return args
+
+
+def parse_size(parser, values):
+    """[W, H] from ["WxH"] or ["W", "H"] (positive integers); a parser error otherwise."""
+    parts = values[0].lower().split("x") if len(values) == 1 else values
+    try:
+        size = [int(v) for v in parts]
+    except ValueError:
+        size = []
+    if len(size) != 2 or min(size) < 1:
+        parser.error("--size: expected WxH or W H (positive integers), got '%s'" % " ".join(values))
+    return size
 
 
 PLUGIN_NAME = "HybridVolume"
@@ -260,8 +275,8 @@ def main(argv=None):
     if args.stats:
         with open(args.stats, "w") as f:
             json.dump(stats, f, indent=2)
-    print("rendered %d cells, %s, frame %.3f s%s" % (
-        info.GetNumberOfCells(), args.representation, times[-1],
+    print("rendered %d cells, %s, %d x %d, frame %.3f s%s" % (
+        info.GetNumberOfCells(), args.representation, args.size[0], args.size[1], times[-1],
         (", wrote " + args.screenshot) if args.screenshot else ""))
     return view, display, src
 
