@@ -31,8 +31,9 @@
  * with one warning; other 3D types are skipped with a warning. Cells with point ids out of
  * range, non-finite coordinates or scalars, or zero volume are skipped and counted.
  *
- * Scalars: one component, point or cell data, chosen as usual with ScalarMode and
- * SelectScalarArray. The camera's position, focal point, view up, view angle, parallel
+ * Scalars: point or cell data, chosen as usual with ScalarMode and SelectScalarArray; one
+ * component, or of a multi-component array its magnitude or one component (VectorMode, as in
+ * vtkSmartVolumeMapper). The camera's position, focal point, view up, view angle, parallel
  * projection/scale and clipping range are honoured (not window centre, view shear or
  * off-axis projection). The camera may be inside the mesh: rays start at the near plane.
  *
@@ -42,7 +43,11 @@
  * (environment variable or vtkSMPTools::SetBackend to a parallel backend) is kept.
  *
  * Every render records statistics (GetLastFrameStatistics: JSON with the per-phase times,
- * cell counts, samples, partials and peak sample storage).
+ * cell counts, samples, partials and peak sample storage; GetLastFrameSummary: one line) and
+ * puts them into vtkTimerLog, which ParaView shows in Tools > Timer Log: an event
+ * "Hybrid Volume: frame" (start and end of Render()) holding one inserted event per phase,
+ * "Hybrid Volume: assess" and so on with the phase's seconds, then
+ * "Hybrid Volume: summary: ..." (the summary line). Every rank logs its own phases.
  *
  * Parallel rendering: with a controller of more than one process, Render() is collective
  * (every rank must call it for the same frame, with the same camera and viewport size). Each
@@ -140,6 +145,32 @@ public:
   vtkGetMacro(ChunkDepth, int);
   ///@}
 
+  enum VectorModeType
+  {
+    DISABLED = -1,
+    MAGNITUDE = 0,
+    COMPONENT = 1
+  };
+  ///@{
+  /**
+   * What is rendered of a scalar array with several components (the names and values of
+   * vtkSmartVolumeMapper's VectorMode): DISABLED (default) renders one-component arrays only
+   * (another is an error and nothing is drawn); MAGNITUDE the Euclidean norm of the
+   * components, computed in double; COMPONENT the component VectorComponent (0-based, default
+   * 0; one the array does not have is an error). A one-component array is rendered as it is
+   * in every mode (as vtkScalarsToColors maps it). The transfer functions are sampled over the
+   * range of what is rendered. ParaView's representation sets these from the lookup table's
+   * VectorMode and VectorComponent (the coloring combo box's Magnitude, X, Y, Z).
+   */
+  vtkSetClampMacro(VectorMode, int, DISABLED, COMPONENT);
+  vtkGetMacro(VectorMode, int);
+  void SetVectorModeToDisabled() { this->SetVectorMode(DISABLED); }
+  void SetVectorModeToMagnitude() { this->SetVectorMode(MAGNITUDE); }
+  void SetVectorModeToComponent() { this->SetVectorMode(COMPONENT); }
+  vtkSetClampMacro(VectorComponent, int, 0, VTK_INT_MAX);
+  vtkGetMacro(VectorComponent, int);
+  ///@}
+
   /**
    * Statistics of the last render as a JSON object, the same on one process and on N:
    * total_seconds, phases (this rank: setup, the frame's steps assess, classify,
@@ -171,10 +202,17 @@ public:
    */
   const char* GetLastFrameStatisticsTable();
 
+  /**
+   * One line on the last render: seconds, tetrahedra (and how many were sampled), samples,
+   * image size, ranks and load imbalance. Empty before the first render.
+   */
+  const char* GetLastFrameSummary();
+
   ///@{
   /**
    * When on, every render prints its statistics table (and, in parallel, the per-rank table)
-   * on rank 0 through vtkOutputWindow. Default off.
+   * on rank 0 through vtkOutputWindow. Default off (the timer log has the phases of every
+   * frame, GetLastFrameSummary the last one).
    */
   vtkSetMacro(LogStatistics, bool);
   vtkGetMacro(LogStatistics, bool);
@@ -264,6 +302,8 @@ protected:
   ~vtkHybridUnstructuredVolumeMapper() override;
 
   int SamplesPerRay = 512;
+  int VectorMode = DISABLED;
+  int VectorComponent = 0;
   double EarlyRayTerminationOpacity = 0.999;
   int NumberOfThreads = 0;
   vtkTypeBool IntermixIntersectingGeometry = 1;

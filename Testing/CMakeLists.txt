@@ -21,6 +21,23 @@ if (PVBATCH_EXECUTABLE)
     ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:HybridVolume>"
     PASS_REGULAR_EXPRESSION "rendered 6000 cells" FAIL_REGULAR_EXPRESSION "Plugin load failed|ERR\\|")
 endif ()
+# The example takes hybrid-render's --size WxH as well as W H, and refuses other forms.
+if (PVBATCH_EXECUTABLE)
+  set(_hvr_example "${PROJECT_SOURCE_DIR}/Examples/pvbatch/render_hybrid_volume.py")
+  add_test(NAME HybridVolume.Example.Size.WxH
+    COMMAND "${PVBATCH_EXECUTABLE}" "${_hvr_example}" --plugin "${_hvr_plugin}" --cells 6000
+      --samples 32 --size 64x48)
+  add_test(NAME HybridVolume.Example.Size.W_H
+    COMMAND "${PVBATCH_EXECUTABLE}" "${_hvr_example}" --plugin "${_hvr_plugin}" --cells 6000
+      --samples 32 --size 64 48)
+  set_tests_properties(HybridVolume.Example.Size.WxH HybridVolume.Example.Size.W_H PROPERTIES
+    LABELS plugin TIMEOUT 300 PASS_REGULAR_EXPRESSION "rendered 6000 cells, Hybrid Volume, 64 x 48")
+  add_test(NAME HybridVolume.Example.Size.Bad
+    COMMAND "${PVBATCH_EXECUTABLE}" "${_hvr_example}" --plugin "${_hvr_plugin}" --cells 6000
+      --size 64by48)
+  set_tests_properties(HybridVolume.Example.Size.Bad PROPERTIES LABELS plugin TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "--size: expected WxH or W H \\(positive integers\\), got '64by48'")
+endif ()
 if (PARAVIEW_EXECUTABLE)
   add_test(NAME HybridVolume.PluginLoad.GUI
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
@@ -158,6 +175,25 @@ hvr_cli_case(Summary.OneProcessMode ok
   "1 rank, mode hybrid \\(mode and threshold have no effect on one process\\)"
   --dataset enzo --cells 2000 ${_small})
 unset(HVR_CLI_NOT)
+# --component: a vector array's magnitude or component against the value precomputed, and the
+# bad uses of it.
+add_test(NAME HybridVolume.CLI.Component
+  COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff>
+    -DIN=${_in}/vectors.vtu -DOUT=${_hvr_out}/component
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLIComponent.cmake")
+set_tests_properties(HybridVolume.CLI.Component PROPERTIES LABELS cli TIMEOUT 300
+  FIXTURES_REQUIRED cli_inputs)
+hvr_cli_case(Component.NeedsComponent fail
+  "array 'vel' has 3 components; choose one with --component N \\(0 to 2\\) or --component magnitude"
+  --input "${_in}/vectors.vtu" --array vel ${_small})
+hvr_cli_case(Component.OutOfRange fail "--component 3: array 'vel' has 3 components \\(0 to 2\\)"
+  --input "${_in}/vectors.vtu" --array vel --component 3 ${_small})
+hvr_cli_case(Component.NotANumber fail "--component: expected a component number .* got 'y'"
+  --input "${_in}/vectors.vtu" --array vel --component y ${_small})
+hvr_cli_case(Component.NeedsArray fail "--component needs --array NAME"
+  --input "${_in}/vectors.vtu" --component 0 ${_small})
+hvr_cli_case(Component.OtherMapper fail "--component works with --mapper hybrid only"
+  --input "${_in}/vectors.vtu" --array vel --component 0 --mapper bunyk ${_small})
 add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
 set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")
@@ -208,6 +244,42 @@ if (PVBATCH_EXECUTABLE)
       "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/properties")
   set_tests_properties(HybridVolume.Representation.Properties PROPERTIES LABELS plugin
     PASS_REGULAR_EXPRESSION "TestRepresentationProperties: ok" TIMEOUT 400)
+endif ()
+# Vector arrays (Magnitude, X, Z of a 3-component array) against the same mesh with the value
+# precomputed as a 1-component array; serial and on 2 ranks.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.VectorArrays.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVectorArrays.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/vectors-${_n}")
+    set_tests_properties(HybridVolume.Representation.VectorArrays.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 400 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestVectorArrays: ok" FAIL_REGULAR_EXPRESSION "ERR\\|")
+  endforeach ()
+endif ()
+# The statistics in ParaView's timer log (every phase of every rank) and the one-line summary
+# from Python; serial and on 2 ranks.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.Statistics.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestStatistics.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" ${_n})
+    set_tests_properties(HybridVolume.Representation.Statistics.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestStatistics: ok")
+  endforeach ()
 endif ()
 find_program(PVSERVER_EXECUTABLE pvserver)
 if (PVSERVER_EXECUTABLE AND MPIEXEC_EXECUTABLE)

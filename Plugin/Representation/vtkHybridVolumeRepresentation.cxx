@@ -2,6 +2,7 @@
 
 #include "vtkAppendFilter.h"
 #include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataObject.h"
@@ -14,6 +15,7 @@
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOutlineSource.h"
 #include "vtkPVLODVolume.h"
@@ -22,6 +24,7 @@
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <vector>
@@ -209,6 +212,21 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   mapper->SetScalarMode(association == vtkDataObject::FIELD_ASSOCIATION_CELLS
       ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
       : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  // A vector array: the lookup table's vector mode and component (the coloring combo box's
+  // Magnitude, X, Y, ...), as ParaView's Volume representation hands them to its mappers
+  // (component 0 when the components are not independent).
+  vtkColorTransferFunction* lut = this->Property->GetRGBTransferFunction(0);
+  const bool independent = this->Property->GetIndependentComponents() != 0;
+  const bool component =
+    !independent || (lut && lut->GetVectorMode() == vtkScalarsToColors::COMPONENT);
+  mapper->SetVectorMode(component ? vtkHybridUnstructuredVolumeMapper::COMPONENT
+                                  : vtkHybridUnstructuredVolumeMapper::MAGNITUDE);
+  mapper->SetVectorComponent(independent && lut ? lut->GetVectorComponent() : 0);
+  // Opacity scales the opacity function: under the mapper's attenuation convention that is
+  // the unit distance divided by it.
+  this->Property->SetScalarOpacityUnitDistance(
+    this->Opacity > 0 ? this->UnitDistance / this->Opacity : VTK_DOUBLE_MAX);
+  this->WarnAboutIgnoredSettings();
   mapper->SetSamplesPerRay(interactive
       ? std::min(this->InteractiveSamplesPerRay, this->StillSamplesPerRay)
       : this->StillSamplesPerRay);
@@ -248,6 +266,42 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
     mapper->SetInputDataObject(toRender);
   }
   this->Actor->SetEnableLOD(0);
+}
+
+void vtkHybridVolumeRepresentation::WarnAboutIgnoredSettings()
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool root = !controller || controller->GetLocalProcessId() == 0;
+  if (this->Specular > 0 && !this->WarnedSpecular && root)
+  {
+    vtkWarningMacro("Hybrid Volume does not shade: Lighting > Specular (and the other lighting "
+                    "settings) have no effect on it.");
+  }
+  this->WarnedSpecular = this->Specular > 0;
+  if (this->UseSeparateOpacityArray && !this->WarnedSeparateOpacity && root)
+  {
+    vtkWarningMacro("Hybrid Volume does not support a separate opacity array (Use Separate "
+                    "Opacity Array is ignored): the opacity comes from the colored array "
+                    "through its opacity function.");
+  }
+  this->WarnedSeparateOpacity = this->UseSeparateOpacityArray;
+}
+
+void vtkHybridVolumeRepresentation::SetOpacity(double opacity)
+{
+  // Render-time settings: no Modified(), which would re-execute the representation.
+  this->Opacity = std::min(1.0, std::max(0.0, opacity));
+}
+
+void vtkHybridVolumeRepresentation::SetScalarOpacityUnitDistance(double distance)
+{
+  this->UnitDistance = distance;
+  this->Superclass::SetScalarOpacityUnitDistance(distance);
+}
+
+void vtkHybridVolumeRepresentation::SetSpecular(double specular)
+{
+  this->Specular = specular;
 }
 
 void vtkHybridVolumeRepresentation::SetEmptyGridArray(const char* name, bool cells)
@@ -357,14 +411,21 @@ const char* vtkHybridVolumeRepresentation::GetLastFrameStatistics()
 const char* vtkHybridVolumeRepresentation::GetLastFrameStatisticsTable()
 {
   const char* table = this->Mapper->GetLastFrameStatisticsTable();
-  const char* parallel = this->Mapper->GetLastParallelStatisticsTable();
+  const char* perRank = this->Mapper->GetLastParallelStatisticsTable();
   this->StatisticsTable = table ? table : "";
-  if (parallel && *parallel)
+  // The per-rank table has a column on one process too, where it would repeat the phases.
+  vtkMultiProcessController* controller = this->Mapper->GetController();
+  if (perRank && *perRank && controller && controller->GetNumberOfProcesses() > 1)
   {
     this->StatisticsTable += "\n";
-    this->StatisticsTable += parallel;
+    this->StatisticsTable += perRank;
   }
   return this->StatisticsTable.c_str();
+}
+
+const char* vtkHybridVolumeRepresentation::GetLastFrameSummary()
+{
+  return this->Mapper->GetLastFrameSummary();
 }
 
 vtkHybridUnstructuredVolumeMapper* vtkHybridVolumeRepresentation::GetMapper()
@@ -379,6 +440,8 @@ void vtkHybridVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SamplesPerRay: " << this->StillSamplesPerRay << "\n";
   os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
   os << indent << "CellSizeThreshold: " << this->CellSizeThreshold << "\n";
+  os << indent << "Opacity: " << this->Opacity << "\n";
+  os << indent << "Specular: " << this->Specular << "\n";
   os << indent << "Mapper:\n";
   this->Mapper->PrintSelf(os, indent.GetNextIndent());
 }

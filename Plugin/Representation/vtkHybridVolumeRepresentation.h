@@ -18,7 +18,9 @@
  *
  * Coloring is the volume property shared with ParaView's Volume representation: the lookup
  * table (color), the scalar opacity function and ScalarOpacityUnitDistance of the colored
- * array. Without a colored array nothing is drawn (with a warning), as for Volume.
+ * array. Without a colored array nothing is drawn (with a warning), as for Volume. Of an
+ * array with several components the lookup table's vector mode and component are rendered
+ * (Magnitude, X, Y, ... in the coloring combo box), as Volume passes them to its mappers.
  *
  * Interactive (LOD) renders use InteractiveSamplesPerRay instead of SamplesPerRay.
  */
@@ -84,14 +86,48 @@ public:
   bool GetLogStatistics();
   ///@}
 
+  ///@{
+  /**
+   * Styling > Opacity (the display's Opacity, shared with the Surface representation): a
+   * global scale in [0, 1] of the scalar opacity function. Default 1: the function as it is.
+   * With the opacity function's values taken as attenuation per ScalarOpacityUnitDistance
+   * (see the mapper), a scale s is the same as the unit distance divided by s; 0 draws
+   * nothing.
+   */
+  void SetOpacity(double opacity);
+  vtkGetMacro(Opacity, double);
+  ///@}
+
+  /**
+   * ScalarOpacityUnitDistance (shared with the Volume representation); the volume property
+   * gets it divided by Opacity.
+   */
+  void SetScalarOpacityUnitDistance(double distance);
+
+  /**
+   * Lighting > Specular (shared with the Surface representation). Hybrid Volume does not
+   * shade (no lighting of any kind): a value above 0 is warned about once when rendering.
+   * Default 0.
+   */
+  void SetSpecular(double specular);
+
   /**
    * Statistics of the last render as JSON (see the mapper); on rank 0 they include the
    * parallel per-rank statistics and the load imbalance. Empty before the first render.
    */
   const char* GetLastFrameStatistics();
 
-  /** Human-readable statistics table of the last render (per rank in parallel). */
+  /**
+   * Human-readable statistics table of the last render: phases and counters, and in
+   * parallel the per-rank table.
+   */
   const char* GetLastFrameStatisticsTable();
+
+  /**
+   * One line on the last render (seconds, tetrahedra, samples, ranks, load imbalance; see
+   * the mapper). Every frame's phases are also in vtkTimerLog (ParaView's Tools > Timer Log).
+   */
+  const char* GetLastFrameSummary();
 
   /** The mapper, for VTK-level access (statistics, last image). */
   vtkHybridUnstructuredVolumeMapper* GetMapper();
@@ -107,6 +143,11 @@ protected:
 
   /** Array selection, scalar mode, samples (still or interactive), threshold. */
   void UpdateMapperParameters(bool interactive);
+  /**
+   * Warns once (on rank 0) about display settings that this representation does not honour
+   * (Specular, a separate opacity array).
+   */
+  void WarnAboutIgnoredSettings();
   /** EmptyGrid (no cells) carrying an empty array `name` (none when null). */
   void SetEmptyGridArray(const char* name, bool cells);
 
@@ -120,6 +161,11 @@ protected:
   double CellSizeThreshold = 1000;
   bool WarnedNoArray = false;
   bool WarnedMissingArray = false;
+  double Opacity = 1;
+  double UnitDistance = 1;
+  double Specular = 0;
+  bool WarnedSpecular = false;
+  bool WarnedSeparateOpacity = false;
   std::string StatisticsTable;
 
 private:
