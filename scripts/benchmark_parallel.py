@@ -5,16 +5,21 @@ Run from the repository root with ParaView's Python and an X display:
 
     xvfb-run -a pvpython scripts/benchmark_parallel.py [options]
 
-Every run renders the generated Enzo-like mesh once and writes a stats JSON:
+Every run, 1 rank included, renders the generated Enzo-like mesh once and writes a stats JSON:
 
     mpiexec -n N --oversubscribe <binary> --dataset enzo --cells C --size WxH --samples S \
         --tf TF --camera CAM --threads 1 --mode hybrid|object-order [--threshold T] --stats F
 
-and, for 1 rank, the same command without mpiexec (a serial run). Each (camera, mode, ranks)
-combination runs once and all tables are derived from that set of runs:
+Each (camera, mode, ranks) combination runs once and all tables are derived from that set of
+runs, from the same members of every stats JSON whatever the number of ranks (the per-rank
+phases assess, classify, assign_tiles, sample_small_cells, exchange_large_cells,
+sample_large_cells, exchange_partials, composite, collect):
 
 - Table 3 (zoom-in, 2 ranks): per-phase seconds (maximum over ranks) of object order (OO) and
-  hybrid (HB), total time, load imbalance, samples, partials sent, bytes sent, threshold;
+  hybrid (HB) in the paper's columns (SC processing = sample_small_cells, exchange LC =
+  exchange_large_cells, LC processing = sample_large_cells, exchange PC = exchange_partials,
+  compositing = composite, collect; the rest of the frame = assess + classify + assign_tiles),
+  total time, load imbalance, samples, partials sent, bytes sent, threshold;
 - Tables 4 (mid-zoom) and 5 (zoom-in): OO and HB time and speed-up over the 1-rank run,
   load imbalance and max busy seconds for 1..4 ranks;
 - Table 7 (zoom-in, mid-zoom, zoom-out at 2 and at 4 ranks): exchange time, sampling time,
@@ -25,8 +30,8 @@ Ranks run with one thread each. On a machine with fewer cores than ranks (the pr
 machine has 2) the ranks are oversubscribed: they time-share the cores, so their wall times
 are not meaningful and the per-rank busy seconds (waiting excluded) are what to compare.
 
-In this build the serial (1-rank) code path does not depend on --mode (the mode only labels
-the JSON), so there is one serial run per camera and it is the 1-rank baseline of both modes.
+On one rank no cell is large, so both modes render the same frame there: each mode's 1-rank
+run is its own speed-up baseline, and the two differ only by the machine's run-to-run noise.
 
 Exit status: 0 when at least one run succeeded (failed runs are recorded and reported),
 1 when the binary is missing or every run failed, 2 on bad options.
@@ -49,9 +54,22 @@ SCRIPT_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.dirname(SCRIPT_DIR)
 KNOWN_CAMERAS = ("zoom-in", "mid-zoom", "zoom-out")
 MODES = ("object-order", "hybrid")
-SHORT = {"object-order": "OO", "hybrid": "HB", "serial": "serial"}
-PAR_PHASES = ("sc_processing", "exchange_lc", "lc_processing", "exchange_pc", "compositing",
-              "collect", "other")
+SHORT = {"object-order": "OO", "hybrid": "HB"}
+# The steps of a frame, in order: every rank's phases in the stats JSON (per_rank[].phases).
+STEPS = ("assess", "classify", "assign_tiles", "sample_small_cells", "exchange_large_cells",
+         "sample_large_cells", "exchange_partials", "composite", "collect")
+# The paper's Table 3 columns and the per-rank phases (stats JSON per_rank[].phases) they sum.
+TABLE3_PHASES = (
+    ("SC processing", ("sample_small_cells",)),
+    ("exchange LC", ("exchange_large_cells",)),
+    ("LC processing", ("sample_large_cells",)),
+    ("exchange PC", ("exchange_partials",)),
+    ("compositing", ("composite",)),
+    ("collect", ("collect",)),
+    ("rest of the frame", ("assess", "classify", "assign_tiles")),
+)
+EXCHANGE_PHASES = ("exchange_large_cells", "exchange_partials")
+SAMPLING_PHASES = ("sample_small_cells", "sample_large_cells")
 # Cameras of Tables 4/5 (all --ranks); the other cameras are only needed by Table 7.
 SCALING_CAMERAS = {"mid-zoom": "Table 4", "zoom-in": "Table 5"}
 TABLE7_RANKS = (2, 4)
@@ -88,7 +106,7 @@ def parse_args(argv):
     p.add_argument("--tf", default="medium",
                    help="transfer function preset (most-dense, dense, medium, light, most-light)")
     p.add_argument("--ranks", default="1,2,3,4",
-                   help="comma-separated rank counts (1 = serial run without mpiexec)")
+                   help="comma-separated rank counts (each run through mpiexec -n N)")
     p.add_argument("--cameras", default="zoom-in,mid-zoom,zoom-out",
                    help="comma-separated camera presets (zoom-in, mid-zoom, zoom-out)")
     p.add_argument("--threshold", type=threshold_arg, default="auto",
@@ -146,15 +164,12 @@ def fmt_int(v):
 
 
 def planned_runs(args):
-    """(camera, mode, ranks) of every run needed, each once; mode 'serial' for 1 rank."""
+    """(camera, mode, ranks) of every run needed, each once."""
     plan = []
     for cam in args.camera_list:
         ranks = args.rank_list if cam in SCALING_CAMERAS else [r for r in args.rank_list if r in TABLE7_RANKS]
         for n in ranks:
-            if n == 1:
-                plan.append((cam, "serial", 1))
-            else:
-                plan.extend((cam, m, n) for m in MODES)
+            plan.extend((cam, m, n) for m in MODES)
     return plan
 
 
@@ -164,13 +179,11 @@ def run_name(cam, mode, n):
 
 def run_command(args, binary, cam, mode, n, stats):
     cmd = [binary, "--dataset", "enzo", "--cells", str(args.cells), "--size", args.size,
-           "--samples", str(args.samples), "--tf", args.tf, "--camera", cam, "--threads", "1"]
-    if mode != "serial":
-        cmd += ["--mode", mode]
-        if mode == "hybrid":
-            cmd += ["--threshold", args.threshold]
-        cmd = [args.mpiexec, "-n", str(n), "--oversubscribe"] + cmd
-    return cmd + ["--stats", stats]
+           "--samples", str(args.samples), "--tf", args.tf, "--camera", cam, "--threads", "1",
+           "--mode", mode]
+    if mode == "hybrid":
+        cmd += ["--threshold", args.threshold]
+    return [args.mpiexec, "-n", str(n), "--oversubscribe"] + cmd + ["--stats", stats]
 
 
 def stats_match(s, args, cam, mode, n):
@@ -180,9 +193,8 @@ def stats_match(s, args, cam, mode, n):
         ok = (s.get("camera") == cam and int(s.get("ranks", -1)) == n
               and list(s.get("image", [])) == [w, h] and s.get("samples_per_ray") == args.samples
               and s.get("transfer_function") == args.tf and s.get("dataset") == "enzo"
-              and s.get("threads") == 1 and isinstance(s.get("per_rank"), list))
-        if mode != "serial":
-            ok = ok and s.get("mode") == mode
+              and s.get("threads") == 1 and isinstance(s.get("per_rank"), list)
+              and s.get("mode") == mode)
         return ok
     except (TypeError, ValueError):
         return False
@@ -289,20 +301,18 @@ def sum_ranks(s, key):
 
 
 def exchange_seconds(s):
-    return max_phase(s, "exchange_lc", "exchange_pc")
+    return max_phase(s, *EXCHANGE_PHASES)
 
 
 def sampling_seconds(s):
-    if int(s.get("ranks", 1)) == 1:  # serial phases: setup/assess/sample/composite/draw
-        return max_phase(s, "sample")
-    return max_phase(s, "sc_processing", "lc_processing")
+    return max_phase(s, *SAMPLING_PHASES)
 
 
 def threshold_text(s):
-    if s.get("mode") == "object-order" or int(s.get("ranks", 1)) == 1:
-        return "none" if s.get("threshold") is None else str(s.get("threshold"))
+    """The threshold the frame used: null in the JSON (object order, one rank, or chosen so)
+    means that no cell was large."""
     t = s.get("threshold")
-    return "none (inf)" if t is None else "%s est. samples/cell" % t
+    return "none (no cell large)" if t is None else "%s est. samples/cell" % t
 
 
 # --------------------------------------------------------------------------------------------
@@ -314,12 +324,12 @@ class Runs:
         self.by = {(r["camera"], r["mode"], r["ranks"]): r for r in results}
 
     def get(self, cam, mode, n):
-        """The successful run's stats (1 rank: the serial run, for both modes), else None."""
-        r = self.by.get((cam, "serial", 1) if n == 1 else (cam, mode, n))
+        """The successful run's stats, else None."""
+        r = self.by.get((cam, mode, n))
         return r["stats"] if r is not None and r["ok"] else None
 
     def status(self, cam, mode, n):
-        r = self.by.get((cam, "serial", 1) if n == 1 else (cam, mode, n))
+        r = self.by.get((cam, mode, n))
         if r is None:
             return "not run"
         return "ok" if r["ok"] else "FAILED: " + r["error"]
@@ -344,10 +354,12 @@ def table3(runs):
         rt = "%.2f" % (b / a) if ratio and a and b is not None else ""
         rows.append([label, sa, sb, rt])
 
-    for p in PAR_PHASES:
-        add("%s s (max over ranks)" % p, lambda s, p=p: max_phase(s, p))
+    for label, names in TABLE3_PHASES:
+        add("%s s (%s)" % (label, " + ".join(names)),
+            lambda s, names=names: max_phase(s, *names))
     add("per-rank total s (max over ranks)", lambda s: max_phase(s, "total"))
     add("setup s (rank 0 only)", lambda s: (s.get("phases") or {}).get("setup"))
+    add("statistics s (rank 0 only)", lambda s: (s.get("phases") or {}).get("statistics"))
     add("draw s (rank 0 only)", lambda s: (s.get("phases") or {}).get("draw"))
     add("total s (total_seconds, frame)", lambda s: s.get("total_seconds"))
     add("max busy s (over ranks)", max_busy)
@@ -362,14 +374,13 @@ def table3(runs):
 
 
 def scaling_table(runs, cam, rank_list, nproc):
-    if runs.get(cam, "object-order", 1) is None and not any(
-            runs.by.get((cam, m, n)) for m in MODES for n in rank_list):
+    if not any(runs.by.get((cam, m, n)) for m in MODES for n in rank_list):
         return None
     head = ["ranks", "OO time s", "OO speedup", "OO load imb.", "OO max busy s",
             "HB time s", "HB speedup", "HB load imb.", "HB max busy s"]
     rows = []
     for n in rank_list:
-        label = "%d (serial)" % n if n == 1 else ("%d (oversubscribed)" % n if n > nproc else str(n))
+        label = "%d (oversubscribed)" % n if n > nproc else str(n)
         row = [label]
         for mode in MODES:
             s = runs.get(cam, mode, n)
@@ -417,7 +428,7 @@ def breakdown(runs, cam, n=2):
         return None
     head = ["%s, %d ranks" % (cam, n)] + cols
     rows = []
-    for p in PAR_PHASES + ("total",):
+    for p in STEPS + ("total",):
         rows.append([p + " s"] + [fmt((pr.get("phases") or {}).get(p)) for _, pr in stats])
     rows.append(["busy s"] + [fmt(pr.get("busy_seconds")) for _, pr in stats])
     rows.append(["setup+draw s (rank 0)"] + [
@@ -483,26 +494,25 @@ NOTE_OVERSUB = ("Ranks run with --threads 1. This machine has %d cores (nproc), 
                 "their wall times (time, total, exchange) are not meaningful; compare the "
                 "per-rank busy seconds (waiting excluded) instead.")
 NOTE_TIME = ("time / total = total_seconds of the stats JSON: rank 0's frame time, which equals "
-             "the collective frame's wall time (it includes rank 0's setup and draw phases). "
-             "Speed-up = 1-rank time / N-rank time of the same mode. The 1-rank run is serial "
-             "(no mpiexec); in this build the serial path does not depend on --mode, so one serial "
-             "run per camera is the baseline of both OO and HB. Max busy = maximum over ranks of "
-             "busy_seconds (the per-rank phase total minus time in communication calls, i.e. "
-             "waiting excluded); for the serial run busy_seconds is the whole frame, setup and "
-             "draw included, while for N ranks it leaves out rank 0's setup and draw. Load "
-             "imbalance = slowest busy / average busy.")
-NOTE_T7 = ("exchange = exchange_lc + exchange_pc, sampling = sc_processing + lc_processing, each "
-           "the maximum over ranks of the per-rank sum. The exchange phases include the time a "
-           "rank waits for the others.")
+             "the collective frame's wall time (it includes rank 0's setup, statistics and draw "
+             "phases). Speed-up = 1-rank time / N-rank time of the same mode. Every run, 1 rank "
+             "included, goes through mpiexec; on one rank no cell is large, so the OO and HB "
+             "1-rank runs render the same frame and differ only by run-to-run noise. Max busy = "
+             "maximum over ranks of busy_seconds (the rank's frame steps minus its time in "
+             "communication calls, i.e. waiting excluded; rank 0's setup and draw are not in "
+             "it). Load imbalance = slowest busy / average busy.")
+NOTE_T7 = ("exchange = exchange_large_cells + exchange_partials, sampling = sample_small_cells + "
+           "sample_large_cells, each the maximum over ranks of the per-rank sum. The exchange "
+           "phases include the time a rank waits for the others.")
 
 
 def report_sections(runs, args, nproc):
     """[(title, note or None, (head, rows) or None or str)] of all tables."""
     sec = []
     sec.append(("Table 3: per-phase seconds, zoom-in, 2 ranks (max over ranks)",
-                "Per-rank phases are the maximum over ranks; setup and draw exist only in rank 0's "
-                "frame phases (they are in total_seconds, not in the per-rank total). The exchange "
-                "phases include the time a rank waits for the others.", table3(runs)))
+                "Per-rank phases are the maximum over ranks; setup, statistics and draw exist only "
+                "in rank 0's frame phases (they are in total_seconds, not in the per-rank total). "
+                "The exchange phases include the time a rank waits for the others.", table3(runs)))
     for cam in ("mid-zoom", "zoom-in"):
         if cam in args.camera_list:
             sec.append(("%s: %s, 1..%d ranks" % (SCALING_CAMERAS[cam], cam, max(args.rank_list)),
@@ -680,7 +690,7 @@ def main(argv):
     print("machine: %s CPUs (nproc), %s, %s; %s" % (machine["nproc"], machine["cpu"],
                                                      machine["memory"], machine["mpi"]))
     print("date: %s; load average %s" % (started.isoformat(timespec="seconds"), load_start))
-    print("%d runs (each (camera, mode, ranks) once; 1 rank = one serial run per camera)" % len(plan))
+    print("%d runs (each (camera, mode, ranks) once, all through %s)" % (len(plan), args.mpiexec))
     if any(n > nproc for _, _, n in plan):
         print("note: runs with more than %d ranks are oversubscribed; compare their busy seconds, "
               "not their wall time" % nproc)

@@ -23,15 +23,17 @@ falls on all of them alike), each run a fresh hybrid-render process:
 - the main run at --threads (2): the last (warm) frame's time, phases, counters, and the
   process's peak RSS (/usr/bin/time -v, see benchcommon.run_timed);
 - the same at --scaling-threads (1): the assessment phase's ns per input cell and the
-  assessment and sampling phases' speed-ups from 1 to 2 threads;
+  assessment and sampling phases' speed-ups from 1 to 2 threads (sampling = the frame's
+  sample_small_cells + sample_large_cells steps);
 - once per scene and binary, --frames 1 and --frames 2 under an allocation counter
   (scripts/alloc_counter.c, LD_PRELOAD): what the second frame allocated and how many new pages
   it touched (minor page faults), i.e. whether a second frame re-allocates.
 
 A lower bound of each frame is computed from its own counters with per-operation costs given
 as options (pixel tests, samples, cell assessments, cell setups; divided by the threads):
-the report shows frame time / lower bound. The phases are taken generically (whatever names
-the stats JSON has); the assessment and sampling phases are found by name lists (options).
+the report shows frame time / lower bound. The phase table takes the phases generically
+(whatever names the stats JSON has); the assessment and sampling times are the sums of the
+phases named by --assess-phases and --sample-phases that the stats JSON has.
 
 Writes a Markdown report (--markdown) with medians and minima of the repeats and the ratios of
 every binary to the baseline (the first --cli) within this run, and a JSON with every raw run.
@@ -142,10 +144,11 @@ def parse_args(argv):
                    help="stats JSON member that is the frame time of the tables "
                    "(render_window_seconds: the window render, total_seconds: the mapper's own)")
     p.add_argument("--assess-phases", type=name_list, default=["assess"],
-                   help="names of the assessment phase, first found wins; else the first phase "
-                   "whose name contains one of them")
-    p.add_argument("--sample-phases", type=name_list, default=["sample"],
-                   help="names of the sampling phase, found as --assess-phases")
+                   help="phases whose sum is the assessment time (those the stats JSON has)")
+    p.add_argument("--sample-phases", type=name_list,
+                   default=["sample_small_cells", "sample_large_cells"],
+                   help="phases whose sum is the sampling time (those the stats JSON has; add "
+                   "'sample' to compare with a binary older than the frame's steps)")
     p.add_argument("--pixel-test-fields", type=name_list, default=["pixel_tests"],
                    help="stats JSON members counting pixel tests (dotted for nested); when none "
                    "is there the lower bound counts one pixel test per sample")
@@ -356,16 +359,13 @@ def execute(args, outdir, binaries, mesh, run, alloc_so):
 # Quantities of one run's stats JSON
 
 
-def find_phase(phases, names):
-    """The phase named first in names, else the first phase whose name contains one of them
-    (case-insensitive); None when there is none."""
-    for n in names:
-        if n in phases:
-            return n
-    for p in phases:
-        if any(n.lower() in p.lower() for n in names):
-            return p
-    return None
+def phase_sum(phases, names):
+    """(label, seconds) of the phases of names that phases has: their names joined by '+' and
+    the sum of their seconds; (None, None) when it has none of them."""
+    found = [n for n in names if isinstance(phases.get(n), (int, float))]
+    if not found:
+        return None, None
+    return "+".join(found), sum(phases[n] for n in found)
 
 
 def member(s, dotted):
@@ -410,10 +410,8 @@ def derive(r, args):
     phases = s.get("phases") if isinstance(s.get("phases"), dict) else {}
     r["frame_seconds"] = s.get(args.time_field)
     r["mapper_seconds"] = s.get("total_seconds")
-    r["assess_phase"] = find_phase(phases, args.assess_phases)
-    r["sample_phase"] = find_phase(phases, args.sample_phases)
-    r["assess_seconds"] = phases.get(r["assess_phase"]) if r["assess_phase"] else None
-    r["sample_seconds"] = phases.get(r["sample_phase"]) if r["sample_phase"] else None
+    r["assess_phase"], r["assess_seconds"] = phase_sum(phases, args.assess_phases)
+    r["sample_phase"], r["sample_seconds"] = phase_sum(phases, args.sample_phases)
     r["counters"] = c = counters(s, args)
     r["assess_ns_per_cell"] = (r["assess_seconds"] * 1e9 / c["cells"]
                                if r["assess_seconds"] is not None and c["cells"] else None)

@@ -6,8 +6,8 @@ Run from the repository root with ParaView's Python and an X display:
     scripts/with-display.sh pvpython scripts/compare_paraview_volume.py [options]
 
 For every camera preset it runs the example Examples/pvbatch/render_hybrid_volume.py on the
-same generated Enzo-like mesh, at 1 rank (`pvbatch ...`) and at 2 ranks
-(`mpiexec -n 2 pvbatch ...`), with
+same generated Enzo-like mesh, at 1 rank and at 2 ranks (`mpiexec -n N pvbatch ...`, 1 rank
+included), with
 
 - ParaView's Volume representation with the "Projected tetra", "Bunyk ray cast" and
   "Resample To Image" mappers;
@@ -118,7 +118,8 @@ def parse_args(argv):
     p.add_argument("--frames", type=positive_int, default=4,
                    help="frames rendered per run; frame 1 is cold, frames 2..K are the warm ones")
     p.add_argument("--tf", default="medium", help="the example's opacity preset (--tf)")
-    p.add_argument("--ranks", default="1,2", help="comma-separated rank counts (1 = pvbatch without mpiexec)")
+    p.add_argument("--ranks", default="1,2",
+                   help="comma-separated rank counts (each run is mpiexec -n N pvbatch ...)")
     p.add_argument("--mappers", default=",".join(MAPPERS),
                    help="comma-separated ParaView Volume mappers to run")
     p.add_argument("--no-hybrid", action="store_true", help="leave out the Hybrid Volume runs")
@@ -284,9 +285,8 @@ def run_command(args, cfg, png, stats, wrapper, nproc, display_prefix):
         opts = ["--representation", HV] + opts + ["--threads", str(hybrid_threads(args, cfg.ranks, nproc))]
     else:
         opts = ["--representation", "Volume", "--volume-mapper", cfg.mapper] + opts
-    cmd = [args.pvbatch] + script + opts + ["--screenshot", png, "--stats", stats]
-    if cfg.ranks > 1:
-        cmd = [args.mpiexec, "-n", str(cfg.ranks)] + cmd
+    cmd = [args.mpiexec, "-n", str(cfg.ranks), args.pvbatch] + script + opts + [
+        "--screenshot", png, "--stats", stats]
     return display_prefix + cmd
 
 
@@ -540,7 +540,7 @@ def table(results, camera, tol):
             h = r["stats"].get("hybrid")
             if isinstance(h, dict):
                 notes.append("threads/rank %s" % h.get("threads"))
-                if r["ranks"] > 1 and h.get("load_imbalance") is not None:
+                if h.get("load_imbalance") is not None:
                     notes.append("load imbalance %.3f" % h["load_imbalance"])
             cells = r["stats"].get("cells")
             if cells is not None and cells != common_cells:
@@ -572,7 +572,7 @@ def notes_text(args, nproc, env):
         "one more (untimed) render after the timed frames." % args.frames,
         "Speed-up vs own serial = the same representation and mapper's serial warm median / this "
         "warm median.",
-        "wall s / CPU s = the whole process (pvbatch or mpiexec and its ranks): wall seconds and "
+        "wall s / CPU s = the whole process (mpiexec and its pvbatch ranks): wall seconds and "
         "user+system CPU seconds over all its processes, mesh generation and the cold frame "
         "included. CPU / wall above 1 means more than one core was busy on average. Others' CPU s = "
         "CPU seconds the machine spent on anything else during the run (other processes, and "
