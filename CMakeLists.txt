@@ -35,17 +35,14 @@ endif ()
 # The algorithm, in plain C++.
 add_subdirectory(Rendering/Core)
 
-# The VTK modules (Rendering, Filters) are built by the ParaView plugin, from the
-# top-level paraview.plugin. ParaView 5.11 adds the directory holding the scanned
-# paraview.plugin file as a subdirectory; ours sits at the top, so the plugin's CMake code
-# lives in Plugin/ and the scanned file's location is pointed there.
+# The VTK modules (Rendering, Filters) are built by the ParaView plugin. paraview_plugin_build
+# adds the directory of each scanned paraview.plugin file as a subdirectory, so the file sits
+# in Plugin/ next to the CMake code that calls paraview_add_plugin.
 paraview_plugin_scan(
-  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/paraview.plugin"
+  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
   PROVIDES_PLUGINS plugins
   ENABLE_BY_DEFAULT ON
   HIDE_PLUGINS_FROM_CACHE ON)
-set_property(GLOBAL PROPERTY _paraview_plugin_HybridVolume_file
-  "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin")
 paraview_plugin_build(
   RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
   LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
