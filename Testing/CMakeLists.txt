@@ -2,6 +2,14 @@ add_subdirectory(Core)
 add_subdirectory(Cxx)
 add_subdirectory(GUI)
 
+# ---- Style: every C/C++ source is formatted as .clang-format says (not found: the test fails).
+find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format clang-format-14)
+add_test(NAME HybridVolume.Style.ClangFormat
+  COMMAND "${CMAKE_COMMAND}" "-DCLANG_FORMAT=${CLANG_FORMAT_EXECUTABLE}"
+    -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${PROJECT_BINARY_DIR}
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckClangFormat.cmake")
+set_tests_properties(HybridVolume.Style.ClangFormat PROPERTIES LABELS style TIMEOUT 300)
+
 # ---- The ParaView plugin: loads in pvbatch and in the GUI.
 set(_hvr_plugin "$<TARGET_FILE:HybridVolume>")
 find_program(PVBATCH_EXECUTABLE pvbatch)

@@ -94,11 +94,14 @@ __attribute__((destructor)) static void Report(void)
     return;
   }
   char text[256];
-  const int len = snprintf(text, sizeof(text),
+  const int len = snprintf(text,
+    sizeof(text),
     "{\"allocations\": %llu, \"bytes\": %llu, \"large_allocations\": %llu, \"large_bytes\": %llu, "
     "\"large_threshold\": %zu}\n",
-    __atomic_load_n(&Calls, __ATOMIC_RELAXED), __atomic_load_n(&Bytes, __ATOMIC_RELAXED),
-    __atomic_load_n(&LargeCalls, __ATOMIC_RELAXED), __atomic_load_n(&LargeBytes, __ATOMIC_RELAXED),
+    __atomic_load_n(&Calls, __ATOMIC_RELAXED),
+    __atomic_load_n(&Bytes, __ATOMIC_RELAXED),
+    __atomic_load_n(&LargeCalls, __ATOMIC_RELAXED),
+    __atomic_load_n(&LargeBytes, __ATOMIC_RELAXED),
     LARGE);
   const int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd >= 0 && len > 0)
