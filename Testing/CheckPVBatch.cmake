@@ -6,6 +6,8 @@
 # baselines within 3/255. Scenes: a mid-zoom view, a zoom-in in object-order mode, pure
 # image order (threshold 0), a clip that leaves some ranks without cells, and the mesh as a
 # block of a multiblock dataset.
+# The pictures are compared by their max channel difference (HybridVolumeImageDiff), not
+# vtkRegressionTestImage, whose error cannot bound every channel (see HybridVolumeImageDiff.cxx).
 # -DPVBATCH -DMPIEXEC -DEXAMPLE -DPLUGIN -DDIFF -DOUT -DBASELINES -DN
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT_CONFIRM} 1)

@@ -41,6 +41,9 @@ std::vector<unsigned char> GrabRGB(vtkRenderWindow* win, int& w, int& h);
 /// difference and the number of pixels differing by more than 1, writes the current image to
 /// <temp>/<name>.png; passes if the maximum difference is <= maxDiff. A missing baseline is
 /// a failure (the current image is left in <temp> to be reviewed and copied).
+/// Not vtkRegressionTestImage: its thresholded, shifted and summed error lets every channel be
+/// off by 105/255 and hides a few wrong pixels, while this bounds every channel of every pixel
+/// (see HybridVolumeImageDiff.cxx for what VTK 9.2's check does).
 bool CompareWithBaseline(vtkRenderWindow* win,
   const TestArgs& args,
   const std::string& name,

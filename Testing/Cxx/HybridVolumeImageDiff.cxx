@@ -1,5 +1,24 @@
 // HybridVolumeImageDiff A.png B.png MAXDIFF: prints the maximum channel difference of two
 // images of the same size (0..255) and exits 0 if it is <= MAXDIFF, 1 otherwise.
+//
+// The image tests (this tool in CheckMPI.cmake, CheckPVBatch.cmake, the GUI and client-server
+// tests; hvrtest::CompareWithBaseline in the VTK tests) use this max channel difference, not
+// vtkRegressionTestImage, because VTK 9.2's check (ParaView 5.11) cannot say what they assert.
+// vtkTesting::RegressionTest passes when vtkImageDifference's thresholded error is at most the
+// threshold (0.15 for vtkRegressionTestImage). vtkImageDifference (defaults, which vtkTesting
+// keeps: Threshold 105, AllowShift, Averaging) takes for every pixel, in each direction, the
+// closest match among the other image's pixels shifted by up to 2 pixels and their 3x3
+// averages, keeps per channel the larger of the two directions, subtracts 105 from each
+// channel's difference and clamps at 0; the error sums, over the pixels, the mean of these
+// clamped differences over the channels / 255. A 2-pixel border is not compared. So every
+// channel of every pixel may be off by up to 105/255, a wrong pixel passes when a pixel within
+// 2 of it matches, and the threshold is a budget summed over the image, not a bound per channel.
+// Measured with ParaView 5.11's vtkTesting: a whole image off by 100/255 in every channel passes
+// (error 0), one pixel off by 135/255 passes, an 8x8 block off by 120/255 fails (3.53). The
+// renderer is deterministic up to floating-point rounding, so the tests ask for far more: every
+// channel of every pixel within k/255 of the reference (2 for the same code on one machine, 3-4
+// through IceT or the GUI), and the GUI test also that an edit changed some channel by more
+// than 20/255; only the max channel difference expresses both.
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"

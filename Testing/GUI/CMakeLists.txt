@@ -10,6 +10,8 @@
 # compilers and CPUs, and the GUI adds 2/255 for the OpenGL blending of the ray-cast image over
 # the background by another Mesa. The opacity edit changes the picture by ~40/255 and a third
 # of its pixels: it must change it by more than 20/255 (and >= 5% of the pixels by > 8/255).
+# Both are max channel differences (HybridVolumeImageDiff), which vtkRegressionTestImage's
+# error cannot express (see Testing/Cxx/HybridVolumeImageDiff.cxx).
 # Needs an X display: scripts/test.sh runs ctest under scripts/with-display.sh.
 
 # Testing/CMakeLists.txt looks for paraview only after add_subdirectory(GUI).

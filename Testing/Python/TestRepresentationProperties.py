@@ -46,6 +46,9 @@ def shot():
 
 
 def maxdiff(a, b):
+    """Max channel difference (0..255): the checks below ask for the same picture (0) or a
+    changed one, which vtkRegressionTestImage's error (105/255 per channel free, shifts of 2
+    pixels) cannot tell apart (see Testing/Cxx/HybridVolumeImageDiff.cxx)."""
     return int(abs(a - b).max())
 
 
