@@ -307,6 +307,131 @@ std::vector<double> AxisCoordinates(const DensityModel& model, int axis, int n, 
   }
   return u;
 }
+
+// The block of hexahedra of one piece: its inclusive point index extent in the whole grid, and
+// its hexahedra and points per axis.
+struct PieceBlock
+{
+  int Extent[6] = { 0, 0, 0, 0, 0, 0 };
+  vtkIdType Hexes[3] = { 0, 0, 0 };
+  vtkIdType Points[3] = { 0, 0, 0 };
+};
+
+// Physical 1D coordinates of the whole grid along each axis (res[d] + 1 of them, the last one
+// exactly the upper bound), shared by all pieces.
+void GridCoordinates(const DensityModel& model,
+  const int res[3],
+  const double bounds[6],
+  double widthRatio,
+  std::vector<double> coords[3])
+{
+  for (int d = 0; d < 3; ++d)
+  {
+    const std::vector<double> u = AxisCoordinates(model, d, res[d], widthRatio);
+    const double b0 = bounds[2 * d];
+    const double b1 = bounds[2 * d + 1];
+    coords[d].resize(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i)
+    {
+      coords[d][i] = b0 + (b1 - b0) * u[i];
+    }
+    coords[d].back() = b1;
+  }
+}
+
+// The block's points (x fastest, then y, then z) into xyz and log10 of the density at them into
+// rho, one k-plane at a time in parallel.
+void FillPoints(const DensityModel& model,
+  const std::vector<double> coords[3],
+  const double bounds[6],
+  const PieceBlock& block,
+  double* xyz,
+  float* rho)
+{
+  const int* ext = block.Extent;
+  const vtkIdType* np = block.Points;
+  vtkSMPTools::For(0,
+    np[2],
+    [&](vtkIdType kBegin, vtkIdType kEnd)
+    {
+      for (vtkIdType lk = kBegin; lk < kEnd; ++lk)
+      {
+        const double z = coords[2][ext[4] + lk];
+        for (vtkIdType lj = 0; lj < np[1]; ++lj)
+        {
+          const double y = coords[1][ext[2] + lj];
+          vtkIdType id = np[0] * (lj + np[1] * lk);
+          for (vtkIdType li = 0; li < np[0]; ++li, ++id)
+          {
+            const double x = coords[0][ext[0] + li];
+            xyz[3 * id] = x;
+            xyz[3 * id + 1] = y;
+            xyz[3 * id + 2] = z;
+            // The density is a function of the stored coordinates only.
+            const double u[3] = { (x - bounds[0]) / (bounds[1] - bounds[0]),
+              (y - bounds[2]) / (bounds[3] - bounds[2]),
+              (z - bounds[4]) / (bounds[5] - bounds[4]) };
+            rho[id] = static_cast<float>(std::log10(model.Evaluate(u)));
+          }
+        }
+      }
+    });
+}
+
+// The 6 tetrahedra of every hexahedron of the block (offsets and connectivity of a
+// vtkCellArray, without the final offset), one k-layer at a time in parallel.
+//
+// Kuhn split: one tetrahedron per axis permutation (a, b, c), walking from corner (0,0,0)
+// along e_a, then e_b, then e_c to (1,1,1). Odd permutations swap the middle two corners so
+// that every tetrahedron has positive volume.
+void FillTetrahedra(const PieceBlock& block, vtkIdType* offs, vtkIdType* conn)
+{
+  static const int perms[6][3] = {
+    { 0, 1, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 0, 2, 1 }, { 2, 1, 0 }, { 1, 0, 2 }
+  };
+  const vtkIdType* nh = block.Hexes;
+  const vtkIdType* np = block.Points;
+  const vtkIdType stride[3] = { 1, np[0], np[0] * np[1] };
+  vtkIdType tetOffsets[6][4];
+  for (int t = 0; t < 6; ++t)
+  {
+    const vtkIdType a = stride[perms[t][0]];
+    const vtkIdType ab = a + stride[perms[t][1]];
+    const vtkIdType abc = stride[0] + stride[1] + stride[2];
+    const bool odd = t >= 3;
+    tetOffsets[t][0] = 0;
+    tetOffsets[t][1] = odd ? ab : a;
+    tetOffsets[t][2] = odd ? a : ab;
+    tetOffsets[t][3] = abc;
+  }
+
+  vtkSMPTools::For(0,
+    nh[2],
+    [&](vtkIdType kBegin, vtkIdType kEnd)
+    {
+      for (vtkIdType lk = kBegin; lk < kEnd; ++lk)
+      {
+        for (vtkIdType lj = 0; lj < nh[1]; ++lj)
+        {
+          vtkIdType hex = nh[0] * (lj + nh[1] * lk);
+          vtkIdType base = np[0] * (lj + np[1] * lk);
+          for (vtkIdType li = 0; li < nh[0]; ++li, ++hex, ++base)
+          {
+            vtkIdType cell = 6 * hex;
+            for (int t = 0; t < 6; ++t, ++cell)
+            {
+              offs[cell] = 4 * cell;
+              vtkIdType* c = conn + 4 * cell;
+              c[0] = base + tetOffsets[t][0];
+              c[1] = base + tetOffsets[t][1];
+              c[2] = base + tetOffsets[t][2];
+              c[3] = base + tetOffsets[t][3];
+            }
+          }
+        }
+      }
+    });
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -443,12 +568,16 @@ int vtkEnzoLikeSource::RequestData(vtkInformation*,
 
   int res[3];
   this->GetGridResolution(res);
-  int ext[6];
-  vtkEnzoLikeSource::ComputePieceExtent(res, piece, numPieces, ext);
-  const vtkIdType nh[3] = { ext[1] - ext[0], ext[3] - ext[2], ext[5] - ext[4] };
-  const vtkIdType numHexes = nh[0] * nh[1] * nh[2];
-  const vtkIdType np[3] = { nh[0] + 1, nh[1] + 1, nh[2] + 1 };
-  const vtkIdType numPoints = numHexes > 0 ? np[0] * np[1] * np[2] : 0;
+  PieceBlock block;
+  vtkEnzoLikeSource::ComputePieceExtent(res, piece, numPieces, block.Extent);
+  for (int d = 0; d < 3; ++d)
+  {
+    block.Hexes[d] = block.Extent[2 * d + 1] - block.Extent[2 * d];
+    block.Points[d] = block.Hexes[d] + 1;
+  }
+  const vtkIdType numHexes = block.Hexes[0] * block.Hexes[1] * block.Hexes[2];
+  const vtkIdType numPoints =
+    numHexes > 0 ? block.Points[0] * block.Points[1] * block.Points[2] : 0;
   const vtkIdType numTets = 6 * numHexes;
 
   vtkNew<vtkPoints> points;
@@ -466,101 +595,15 @@ int vtkEnzoLikeSource::RequestData(vtkInformation*,
   if (numHexes > 0)
   {
     const DensityModel model(this->Seed, this->NumberOfHalos, this->NumberOfFilaments);
-
-    // Physical 1D coordinates of the whole grid, shared by all pieces.
     std::vector<double> coords[3];
-    for (int d = 0; d < 3; ++d)
-    {
-      const std::vector<double> u = AxisCoordinates(model, d, res[d], this->WidthRatio);
-      const double b0 = this->Bounds[2 * d];
-      const double b1 = this->Bounds[2 * d + 1];
-      coords[d].resize(u.size());
-      for (std::size_t i = 0; i < u.size(); ++i)
-      {
-        coords[d][i] = b0 + (b1 - b0) * u[i];
-      }
-      coords[d].back() = b1;
-    }
-
-    // Points and density, one k-plane at a time.
-    double* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
-    float* rho = density->GetPointer(0);
-    const double* bounds = this->Bounds;
-    vtkSMPTools::For(0,
-      np[2],
-      [&](vtkIdType kBegin, vtkIdType kEnd)
-      {
-        for (vtkIdType lk = kBegin; lk < kEnd; ++lk)
-        {
-          const double z = coords[2][ext[4] + lk];
-          for (vtkIdType lj = 0; lj < np[1]; ++lj)
-          {
-            const double y = coords[1][ext[2] + lj];
-            vtkIdType id = np[0] * (lj + np[1] * lk);
-            for (vtkIdType li = 0; li < np[0]; ++li, ++id)
-            {
-              const double x = coords[0][ext[0] + li];
-              xyz[3 * id] = x;
-              xyz[3 * id + 1] = y;
-              xyz[3 * id + 2] = z;
-              // The density is a function of the stored coordinates only.
-              const double u[3] = { (x - bounds[0]) / (bounds[1] - bounds[0]),
-                (y - bounds[2]) / (bounds[3] - bounds[2]),
-                (z - bounds[4]) / (bounds[5] - bounds[4]) };
-              rho[id] = static_cast<float>(std::log10(model.Evaluate(u)));
-            }
-          }
-        }
-      });
-
-    // Kuhn split: one tetrahedron per axis permutation (a, b, c), walking from corner (0,0,0)
-    // along e_a, then e_b, then e_c to (1,1,1). Odd permutations swap the middle two corners so
-    // that every tetrahedron has positive volume.
-    static const int perms[6][3] = {
-      { 0, 1, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 0, 2, 1 }, { 2, 1, 0 }, { 1, 0, 2 }
-    };
-    const vtkIdType stride[3] = { 1, np[0], np[0] * np[1] };
-    vtkIdType tetOffsets[6][4];
-    for (int t = 0; t < 6; ++t)
-    {
-      const vtkIdType a = stride[perms[t][0]];
-      const vtkIdType ab = a + stride[perms[t][1]];
-      const vtkIdType abc = stride[0] + stride[1] + stride[2];
-      const bool odd = t >= 3;
-      tetOffsets[t][0] = 0;
-      tetOffsets[t][1] = odd ? ab : a;
-      tetOffsets[t][2] = odd ? a : ab;
-      tetOffsets[t][3] = abc;
-    }
-
-    vtkIdType* conn = connectivity->GetPointer(0);
-    vtkIdType* offs = offsets->GetPointer(0);
-    vtkSMPTools::For(0,
-      nh[2],
-      [&](vtkIdType kBegin, vtkIdType kEnd)
-      {
-        for (vtkIdType lk = kBegin; lk < kEnd; ++lk)
-        {
-          for (vtkIdType lj = 0; lj < nh[1]; ++lj)
-          {
-            vtkIdType hex = nh[0] * (lj + nh[1] * lk);
-            vtkIdType base = np[0] * (lj + np[1] * lk);
-            for (vtkIdType li = 0; li < nh[0]; ++li, ++hex, ++base)
-            {
-              vtkIdType cell = 6 * hex;
-              for (int t = 0; t < 6; ++t, ++cell)
-              {
-                offs[cell] = 4 * cell;
-                vtkIdType* c = conn + 4 * cell;
-                c[0] = base + tetOffsets[t][0];
-                c[1] = base + tetOffsets[t][1];
-                c[2] = base + tetOffsets[t][2];
-                c[3] = base + tetOffsets[t][3];
-              }
-            }
-          }
-        }
-      });
+    GridCoordinates(model, res, this->Bounds, this->WidthRatio, coords);
+    FillPoints(model,
+      coords,
+      this->Bounds,
+      block,
+      vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0),
+      density->GetPointer(0));
+    FillTetrahedra(block, offsets->GetPointer(0), connectivity->GetPointer(0));
   }
   offsets->SetValue(numTets, 4 * numTets);
 
