@@ -45,6 +45,8 @@ Parallel (under mpiexec -n N; every rank keeps its own piece):
   --split spatial|random|none (default spatial): how cells are dealt to ranks (a generated
         dataset is generated piece by piece when spatial; files are split at load time;
         none leaves every cell on rank 0 and the other ranks empty)
+  --exchange mpi|pairwise (default mpi): the ranks' direct sends through MPI's non-blocking
+        sends, or pair by pair with blocking sends (the path of a VTK without MPI)
 Output:
   --output FILE  image; the type by the extension: .png, .jpg/.jpeg, .tif/.tiff, .bmp, .ppm
   --stats FILE.json  --frames N (render N frames, report the last; default 1)
@@ -80,7 +82,8 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--mapper",
   "--mode",
   "--threshold",
-  "--split" };
+  "--split",
+  "--exchange" };
 
 [[noreturn]] void Bad(const std::string& message)
 {
@@ -350,6 +353,14 @@ void ParseParallel(const std::map<std::string, std::string>& opt, RenderOptions&
       Bad("--split: expected spatial, random or none, got '" + s + "'");
     }
     o.SplitMode = s == "spatial" ? Split::Spatial : (s == "random" ? Split::Random : Split::None);
+  }
+  if (opt.count("--exchange"))
+  {
+    o.Exchange = opt.at("--exchange");
+    if (o.Exchange != "mpi" && o.Exchange != "pairwise")
+    {
+      Bad("--exchange: expected mpi or pairwise, got '" + o.Exchange + "'");
+    }
   }
 }
 

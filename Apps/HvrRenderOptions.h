@@ -57,6 +57,7 @@ struct RenderOptions
   double Threshold = -1; ///< -1: auto
   bool ThresholdGiven = false;
   hvr::Split SplitMode = hvr::Split::Spatial;
+  std::string Exchange = "mpi"; ///< "mpi" or "pairwise" (the mapper's ExchangeThroughMPI)
 
   // Output.
   std::string Output;

@@ -333,6 +333,7 @@ void BuildMapper(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
   h->SetMode(opt.Mode == "hybrid" ? vtkHybridUnstructuredVolumeMapper::HYBRID
                                   : vtkHybridUnstructuredVolumeMapper::OBJECT_ORDER);
   h->SetThreshold(opt.Threshold);
+  h->SetExchangeThroughMPI(opt.Exchange == "mpi");
 }
 
 void SetUpCamera(const RenderOptions& opt, const LoadedMesh& mesh, vtkCamera* cam)

@@ -15,6 +15,15 @@ HvrControllerCommunicator::HvrControllerCommunicator(vtkMultiProcessController* 
 {
 }
 
+bool HvrControllerCommunicator::UsesMPI() const
+{
+#if HVR_USE_MPI
+  return !this->Pairwise && vtkMPICommunicator::SafeDownCast(this->C->GetCommunicator());
+#else
+  return false;
+#endif
+}
+
 int HvrControllerCommunicator::Rank() const
 {
   return this->C->GetLocalProcessId();
@@ -81,11 +90,11 @@ bool HvrControllerCommunicator::ExchangeWithMPI(const std::vector<std::vector<ui
 {
   handled = false;
 #if HVR_USE_MPI
-  vtkMPICommunicator* mpi = vtkMPICommunicator::SafeDownCast(this->C->GetCommunicator());
-  if (!mpi || this->Pairwise)
+  if (!this->UsesMPI())
   {
     return false;
   }
+  vtkMPICommunicator* mpi = vtkMPICommunicator::SafeDownCast(this->C->GetCommunicator());
   handled = true;
   const int n = this->Size(), me = this->Rank();
   std::vector<vtkMPICommunicator::Request> req(n);

@@ -1,7 +1,8 @@
 // hvr::Communicator on a vtkMultiProcessController (the VTK glue's seam to the core's
 // distributed frame). Direct send uses non-blocking MPI sends when the controller is a
-// vtkMPIController (and VTK::ParallelMPI was found at build time); other controllers exchange
-// pair by pair in a fixed global order of pairs, deadlock-free with blocking sends.
+// vtkMPIController (and VTK::ParallelMPI was found at build time, HVR_USE_MPI); other
+// controllers, and any controller after SetUsePairwiseExchange(true), exchange pair by pair in
+// a fixed global order of pairs, deadlock-free with blocking sends.
 #ifndef HvrControllerCommunicator_h
 #define HvrControllerCommunicator_h
 
@@ -24,8 +25,10 @@ public:
     std::vector<std::vector<uint8_t>>& all,
     int root) override;
 
-  /// Exchange through blocking sends in pairs even on MPI (for tests of that path).
+  /// Exchange through blocking sends in pairs even on MPI (the path of a VTK without MPI).
   void SetUsePairwiseExchange(bool on) { this->Pairwise = on; }
+  /// Whether Exchange goes through MPI's non-blocking sends (else pair by pair).
+  bool UsesMPI() const;
 
 private:
   // Send out[d] where sizes[d] > 0 (as announced), receive in[s] as sized.

@@ -125,6 +125,7 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   double FrameSeconds = 0;
   int Threads = 0;
   std::string Backend;
+  std::string Exchange = "none"; ///< "mpi", "pairwise" or "none" (one process)
   std::string JSON;
   std::string Table;
   std::string ParallelTable;
@@ -389,6 +390,8 @@ bool vtkHybridUnstructuredVolumeMapper::RunFrame(const FrameSetup& s, bool paral
       in.Backend = vtkSMPTools::GetBackend();
       hvr::SelfCommunicator self;
       HvrControllerCommunicator ranks(this->Controller);
+      ranks.SetUsePairwiseExchange(!this->ExchangeThroughMPI);
+      in.Exchange = !parallel ? "none" : (ranks.UsesMPI() ? "mpi" : "pairwise");
       hvr::Communicator& comm = parallel ? static_cast<hvr::Communicator&>(ranks) : self;
       ok = in.Frame.Render(mesh, s.View, in.TF, s.Options, comm, SMPFor(), in.Result);
     });
@@ -455,6 +458,7 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
   frame["prepare_seconds"] = in.Input.RebuildSeconds();
   frame["threads"] = in.Threads;
   frame["smp_backend"] = in.Backend;
+  frame["exchange"] = in.Exchange;
   in.JSON = frame.dump(2) + "\n";
   in.Table = SummaryTable(frame);
   in.ParallelTable = hvr::StatisticsTable(in.Result.Stats);
@@ -477,6 +481,7 @@ void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Mode: " << this->Mode << "\n";
   os << indent << "Threshold: " << this->Threshold << "\n";
   os << indent << "ImageCollection: " << this->ImageCollection << "\n";
+  os << indent << "ExchangeThroughMPI: " << this->ExchangeThroughMPI << "\n";
   os << indent << "LogStatistics: " << this->LogStatistics << "\n";
   os << indent << "Controller: " << this->Controller << "\n";
 }

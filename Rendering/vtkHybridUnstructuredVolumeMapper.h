@@ -149,7 +149,9 @@ public:
    * invalid, visible, small, large, sampled}, samples, segments, partials, exact_tests,
    * terminated_rays, peak_sample_bytes, image [W, H], samples_per_ray, depth_range, mode,
    * ranks, load_imbalance, bytes_sent, threshold, per_rank [...] (every rank's steps and
-   * counters, the paper's Table 3), threads, smp_backend. Counts are sums over the ranks.
+   * counters, the paper's Table 3), threads, smp_backend, exchange ("mpi" or "pairwise": how
+   * the ranks' messages travelled, see ExchangeThroughMPI; "none" on one process). Counts are
+   * sums over the ranks.
    */
   const char* GetLastFrameStatistics();
 
@@ -217,6 +219,21 @@ public:
   vtkGetMacro(Threshold, double);
   ///@}
 
+  ///@{
+  /**
+   * How the direct-send exchanges of a parallel frame (large cells, partials) travel. On
+   * (default): through MPI's non-blocking sends when the controller is a vtkMPIController and
+   * the mapper was built with MPI (HYBRID_VOLUME_USE_MPI and VTK::ParallelMPI); with another
+   * controller, or without MPI, the exchanges are pairwise whatever this setting. Off: pair by
+   * pair with the blocking sends of any vtkMultiProcessController, in one global order of
+   * pairs, which is the path taken against a VTK without MPI. Both give the same image; the
+   * statistics' "exchange" says which ran.
+   */
+  vtkSetMacro(ExchangeThroughMPI, bool);
+  vtkGetMacro(ExchangeThroughMPI, bool);
+  vtkBooleanMacro(ExchangeThroughMPI, bool);
+  ///@}
+
   enum
   {
     COLLECT_ON_ROOT = 0,
@@ -274,6 +291,7 @@ protected:
   int Mode = HYBRID;
   double Threshold = -1;
   int ImageCollection = COLLECT_ON_ROOT;
+  bool ExchangeThroughMPI = true;
   bool LogStatistics = false;
   double GlobalBounds[6] = { 1, -1, 1, -1, 1, -1 };
   bool HasGlobalBounds = false;

@@ -52,6 +52,7 @@ foreach (_bad
     "MissingFile|--input;/nonexistent/mesh.vtu|cannot open input file"
     "BadExtension|--input;${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt|unsupported file type"
     "BadVector|--dataset;enzo;--camera-position;1,2;--focal-point;0,0,0|expected 3"
+    "BadExchange|--dataset;enzo;--exchange;tcp|--exchange: expected mpi or pairwise"
     "BadImageType|--dataset;enzo;--output;out.gif|unknown image type of 'out.gif'"
     "MissingOutputFolder|--dataset;enzo;--cells;2000;--size;16x16;--output;/nonexistent/dir/x.png|--output: the folder '/nonexistent/dir' does not exist"
     "MissingStatsFolder|--dataset;enzo;--cells;2000;--size;16x16;--stats;/nonexistent/dir/s.json|--stats: the folder '/nonexistent/dir' does not exist")
@@ -177,14 +178,28 @@ if (MPIEXEC_EXECUTABLE)
     COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/WriteTestMeshes.py"
       "${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes")
   set_tests_properties(HybridVolume.MPI.Meshes PROPERTIES FIXTURES_SETUP mpi_meshes LABELS mpi)
-  foreach (_n 1 2 3 4)
-    add_test(NAME HybridVolume.MPI.SameImage.${_n}
+  # The exchange path of a default parallel frame: MPI's non-blocking sends when the mapper is
+  # built with MPI (as Rendering/CMakeLists.txt decides), else pair by pair.
+  if (TARGET VTK::ParallelMPI AND HYBRID_VOLUME_USE_MPI)
+    set(_exchange mpi)
+  else ()
+    set(_exchange pairwise)
+  endif ()
+  # N ranks with the default exchange, and 3 ranks exchanging pair by pair with blocking sends
+  # (--exchange pairwise: the path of a VTK without MPI, run through the MPI controller).
+  foreach (_case "1|1|" "2|2|" "3|3|" "4|4|" "3.Pairwise|3|pairwise")
+    string(REPLACE "|" ";" _parts "${_case}")
+    list(GET _parts 0 _name)
+    list(GET _parts 1 _n)
+    list(GET _parts 2 _force)
+    add_test(NAME HybridVolume.MPI.SameImage.${_name}
       COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
         -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
-        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/${_n}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/${_name}
         -DMESH=${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes/mesh.vtu
+        -DEXCHANGE_EXPECTED=${_exchange} -DEXCHANGE=${_force}
         -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPI.cmake")
-    set_tests_properties(HybridVolume.MPI.SameImage.${_n} PROPERTIES LABELS mpi TIMEOUT 900
+    set_tests_properties(HybridVolume.MPI.SameImage.${_name} PROPERTIES LABELS mpi TIMEOUT 900
       RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
   endforeach ()
 endif ()

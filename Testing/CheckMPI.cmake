@@ -1,19 +1,36 @@
 # The distributed scheme through MPI: `mpiexec -n N hybrid-render` must give the picture of
 # one process within a max channel difference of 2/255, for both modes, the three camera
 # presets, thresholds auto/0/inf, point and cell data and a random (non-spatial) split.
+# The exchanges travel as the statistics say ("exchange"): EXCHANGE_EXPECTED, the path the
+# build takes by default (mpi, or pairwise without MPI), unless -DEXCHANGE=mpi|pairwise is
+# passed on to every parallel run as --exchange (pairwise: the blocking pair-by-pair path
+# that a VTK without MPI takes, here through the MPI controller). One rank exchanges nothing.
+# The images are compared by their max channel difference, not vtkRegressionTestImage (see
+# Testing/Cxx/HybridVolumeImageDiff.cxx).
 # -DCLI=hybrid-render -DDIFF=HybridVolumeImageDiff -DMPIEXEC=mpiexec -DN=ranks -DOUT=dir
-#   -DMESH=mesh.vtu (written by WriteTestMeshes.py)
+#   -DMESH=mesh.vtu (written by WriteTestMeshes.py) -DEXCHANGE_EXPECTED=mpi|pairwise
+#   [-DEXCHANGE=mpi|pairwise]
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT_CONFIRM} 1)
 set(ENV{OMPI_MCA_rmaps_base_oversubscribe} 1)
 file(MAKE_DIRECTORY "${OUT}")
 set(worst 0)
+set(exchange_flag)
+set(expected "${EXCHANGE_EXPECTED}")
+if (DEFINED EXCHANGE AND NOT EXCHANGE STREQUAL "")
+  set(exchange_flag --exchange ${EXCHANGE})
+  set(expected "${EXCHANGE}")
+endif ()
+if (N EQUAL 1)
+  set(expected none)
+endif ()
 function(render name ranks)
   if (ranks STREQUAL "serial")
     execute_process(COMMAND "${CLI}" ${ARGN} --output "${OUT}/${name}-1.png"
       RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
   else ()
     execute_process(COMMAND "${MPIEXEC}" -n ${ranks} --oversubscribe "${CLI}" ${ARGN} --threads 1
+      ${exchange_flag}
       --output "${OUT}/${name}-${ranks}.png" --stats "${OUT}/${name}-${ranks}.json"
       RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 120)
   endif ()
@@ -67,6 +84,17 @@ foreach (key mode ranks load_imbalance bytes_sent per_rank)
   string(JSON v ERROR_VARIABLE err GET "${json}" ${key})
   if (err)
     message(SEND_ERROR "stats: missing ${key}")
+  endif ()
+endforeach ()
+# Every parallel run's exchanges took the expected path.
+file(GLOB runs "${OUT}/*-${N}.json")
+foreach (f IN LISTS runs)
+  file(READ "${f}" j)
+  string(JSON exchange ERROR_VARIABLE err GET "${j}" exchange)
+  if (err)
+    message(SEND_ERROR "${f}: no exchange member (${err})")
+  elseif (NOT exchange STREQUAL expected)
+    message(SEND_ERROR "${f}: exchange '${exchange}', expected '${expected}'")
   endif ()
 endforeach ()
 string(JSON ranks GET "${json}" ranks)
