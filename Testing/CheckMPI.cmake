@@ -26,7 +26,7 @@ if (N EQUAL 1)
 endif ()
 function(render name ranks)
   if (ranks STREQUAL "serial")
-    execute_process(COMMAND "${CLI}" ${ARGN} --output "${OUT}/${name}-1.png"
+    execute_process(COMMAND "${CLI}" ${ARGN} --output "${OUT}/${name}-serial.png"
       RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
   else ()
     execute_process(COMMAND "${MPIEXEC}" -n ${ranks} --oversubscribe "${CLI}" ${ARGN} --threads 1
@@ -38,12 +38,19 @@ function(render name ranks)
     message(SEND_ERROR "${name} on ${ranks} rank(s): exit ${rc}\n${o}\n${e}")
   endif ()
 endfunction()
+# compare(name [reference]): name's N-rank picture against the serial one of reference
+# (default name). The serial pictures have their own names, so that N = 1 (mpiexec -n 1)
+# is compared with a plain process and not with itself.
 function(compare name)
-  execute_process(COMMAND "${DIFF}" "${OUT}/${name}-1.png" "${OUT}/${name}-${N}.png" 2
+  set(ref "${name}")
+  if (ARGC GREATER 1)
+    set(ref "${ARGV1}")
+  endif ()
+  execute_process(COMMAND "${DIFF}" "${OUT}/${ref}-serial.png" "${OUT}/${name}-${N}.png" 2
     RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  message(STATUS "${name}, ${N} ranks vs 1: ${o}${e}")
+  message(STATUS "${name}, ${N} ranks vs one process: ${o}${e}")
   if (NOT rc EQUAL 0)
-    message(SEND_ERROR "${name}: ${N} ranks differ from 1 rank: ${o}${e}")
+    message(SEND_ERROR "${name}: ${N} ranks differ from one process: ${o}${e}")
   endif ()
 endfunction()
 
@@ -55,8 +62,7 @@ foreach (cam zoom-out mid-zoom zoom-in)
     list(GET parts 0 tag)
     list(REMOVE_AT parts 0)
     render(enzo-${cam}-${tag} ${N} ${common} --camera ${cam} ${parts})
-    file(COPY_FILE "${OUT}/enzo-${cam}-1.png" "${OUT}/enzo-${cam}-${tag}-1.png")
-    compare(enzo-${cam}-${tag})
+    compare(enzo-${cam}-${tag} enzo-${cam})
   endforeach ()
 endforeach ()
 render(enzo-random serial ${common} --camera mid-zoom)
