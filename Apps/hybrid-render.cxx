@@ -344,6 +344,7 @@ void BuildMapper(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
                                                 : vtkHybridUnstructuredVolumeMapper::COMPONENT);
     h->SetVectorComponent(std::max(0, mesh.Scalars.Component));
   }
+  h->SetExchangeThroughMPI(opt.Exchange == "mpi");
 }
 
 void SetUpCamera(const RenderOptions& opt, const LoadedMesh& mesh, vtkCamera* cam)
