@@ -86,6 +86,32 @@ void Frame::Gather(const Bytes& mine, std::vector<Bytes>& all, int root)
   this->CommSeconds += Now() - t;
 }
 
+std::function<bool(double)> Frame::SamplingProgress(double from, double to)
+{
+  return [this, from, to](double f)
+  {
+    if (this->Options.Progress)
+    {
+      this->Options.Progress(from + (to - from) * f);
+    }
+    if (this->Options.Abort && this->Options.Abort())
+    {
+      this->StopHere = true;
+    }
+    return !this->StopHere;
+  };
+}
+
+void Frame::AgreeToStop()
+{
+  double stop = this->StopHere ? 1.0 : 0.0;
+  if (this->Ranks > 1)
+  {
+    this->Reduce(&stop, 1, ReduceOp::Max);
+  }
+  this->Stopped = stop > 0;
+}
+
 int Frame::OwnerOf(uint32_t pixel) const
 {
   return this->Assign.Owner[this->Assign.Grid.BlockOf(
@@ -136,10 +162,13 @@ void Frame::Begin(const TetMesh& mesh,
   this->H = view.IsValid() ? view.Height() : 0;
   this->Failed = false;
   this->Agreed = true;
+  this->StopHere = false;
+  this->Stopped = false;
   this->Error.clear();
   this->CommSeconds = 0;
   this->Row = RankStatistics();
   result.Ok = false;
+  result.Aborted = false;
   result.Error.clear();
   result.Width = this->W;
   result.Height = this->H;
@@ -192,6 +221,10 @@ void Frame::AssessCells()
       std::to_string(this->W) + " x " + std::to_string(this->H) + ")");
   }
   this->Assess.Depth = MakeDepthSampling(r[0], -r[1], o.Sampling.SamplesPerRay);
+  if (o.Progress)
+  {
+    o.Progress(0.05);
+  }
 }
 
 void Frame::ClassifyCells()
@@ -311,6 +344,8 @@ void Frame::SampleSmallCells()
   SamplerOptions so = this->Options.Sampling;
   so.CellMask = this->Classify.Large ? &this->Classify.Small : nullptr;
   so.TileMask = nullptr;
+  const std::function<bool(double)> progress = this->SamplingProgress(0.05, 0.65);
+  so.Progress = &progress;
   SampleStats ss;
   std::string error;
   if (!this->Cells.Sample(*this->Mesh,
@@ -329,13 +364,14 @@ void Frame::SampleSmallCells()
   this->Row.LargeCells = this->Classify.Large;
   this->Row.Sampling = ss;
   this->Row.Sampling.CellsSampled = ss.CellsSampled + this->Classify.Large;
+  this->AgreeToStop();
 }
 
 void Frame::ExchangeLargeCells()
 {
   const StepTimer timer(*this, Step::ExchangeLargeCells);
   this->ReceivedCells.clear();
-  if (this->Ranks == 1)
+  if (this->Ranks == 1 || this->Stopped)
   {
     return;
   }
@@ -401,8 +437,16 @@ void Frame::SampleLargeCells()
 {
   const StepTimer timer(*this, Step::SampleLargeCells);
   this->LargePartials.Clear(0, 0);
+  if (this->Ranks > 1 && !this->Stopped && this->Options.Progress)
+  {
+    this->Options.Progress(0.7);
+  }
   if (this->ReceivedCells.empty())
   {
+    if (this->Ranks > 1)
+    {
+      this->AgreeToStop();
+    }
     return;
   }
   // The received cells as a mesh of their own (four points per cell).
@@ -431,6 +475,8 @@ void Frame::SampleLargeCells()
   SamplerOptions so = this->Options.Sampling;
   so.CellMask = nullptr;
   so.TileMask = &this->Assign.Own;
+  const std::function<bool(double)> progress = this->SamplingProgress(0.7, 0.95);
+  so.Progress = &progress;
   SampleStats ss;
   if (!this->LargeCellSampler.Sample(cells,
         *this->V,
@@ -451,13 +497,14 @@ void Frame::SampleLargeCells()
   s.ExactTests += ss.ExactTests;
   s.TerminatedRays += ss.TerminatedRays;
   s.PeakSampleBytes = std::max(s.PeakSampleBytes, ss.PeakSampleBytes);
+  this->AgreeToStop();
 }
 
 void Frame::ExchangePartials()
 {
   const StepTimer timer(*this, Step::ExchangePartials);
   this->ReceivedPartials.clear();
-  if (this->Ranks == 1)
+  if (this->Ranks == 1 || this->Stopped)
   {
     return; // the small cells' partials are already where they are composited
   }
@@ -516,6 +563,10 @@ void Frame::ExchangePartials()
 void Frame::CompositePixels()
 {
   const StepTimer timer(*this, Step::Composite);
+  if (this->Stopped)
+  {
+    return;
+  }
   int64_t overlaps = 0;
   if (this->Ranks == 1)
   {
@@ -589,9 +640,9 @@ void Frame::CompositePixels()
 void Frame::CollectImage()
 {
   const StepTimer timer(*this, Step::Collect);
-  if (this->Ranks == 1)
+  if (this->Ranks == 1 || this->Stopped)
   {
-    return; // the image is already whole
+    return; // the image is already whole (or there is none)
   }
   std::vector<float>& image = this->Out->RGBA;
   auto paste = [&](const TileImage& t)
@@ -699,6 +750,15 @@ void Frame::GatherStatistics()
 bool Frame::End()
 {
   FrameResult& r = *this->Out;
+  r.Aborted = this->Stopped;
+  if (r.Aborted)
+  {
+    r.RGBA.clear();
+  }
+  else if (this->Options.Progress)
+  {
+    this->Options.Progress(1.0);
+  }
   r.Error = this->Failed ? this->Error
                          : (r.Ok ? std::string() : std::string("the frame failed on another rank"));
   return r.Ok;

@@ -36,6 +36,7 @@
 #include "HvrTiles.h"
 #include "HvrWire.h"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,12 +54,19 @@ struct FrameOptions
   /// Rank that receives the whole image; -1: every rank; -2: none (each rank's image holds
   /// only its own tiles, for an outer compositor such as IceT).
   int CollectRank = 0;
+  /// Optional: this rank's progress through the frame (0 .. 1), on the calling thread.
+  std::function<void(double)> Progress;
+  /// Optional: asked on the calling thread between waves of sampling whether to stop (the
+  /// render window's abort check). A frame stopped on one rank stops on all: the ranks agree
+  /// after each sampling step, so every rank still makes the same collective calls.
+  std::function<bool()> Abort;
 };
 
 struct FrameResult
 {
   bool Ok = false;
-  std::string Error; ///< this rank's message, or that the frame failed on another rank
+  bool Aborted = false; ///< stopped by FrameOptions::Abort (on some rank): no image
+  std::string Error;    ///< this rank's message, or that the frame failed on another rank
   int Width = 0, Height = 0;
   /// W x H premultiplied RGBA floats, row 0 at the bottom: the whole image on the collecting
   /// rank(s), this rank's own tiles (zero elsewhere) on the others.
@@ -133,6 +141,8 @@ public:
 private:
   class StepTimer;
   void Fail(const std::string& message);
+  std::function<bool(double)> SamplingProgress(double from, double to);
+  void AgreeToStop();
   void Reduce(double* values, int n, ReduceOp op);
   bool Exchange(const std::vector<Bytes>& out, std::vector<Bytes>& in, std::string& error);
   void Gather(const Bytes& mine, std::vector<Bytes>& all, int root);
@@ -148,6 +158,7 @@ private:
   FrameResult* Out = nullptr;
   int Rank = 0, Ranks = 1, W = 0, H = 0;
   bool Failed = false, Agreed = true;
+  bool StopHere = false, Stopped = false; // asked to stop on this rank / on some rank
   std::string Error;
   double StartSeconds = 0, CommSeconds = 0;
   RankStatistics Row;

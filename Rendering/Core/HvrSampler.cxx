@@ -31,6 +31,9 @@ namespace
 /// finely cells are ordered front to back; the segments' storage does not depend on it).
 constexpr int64_t MaxChunks = 64;
 
+/// Waves of tiles between two progress reports (and abort checks).
+constexpr int64_t ProgressWaves = 16;
+
 struct TilePartial
 {
   uint32_t Pixel; // global pixel index
@@ -84,23 +87,27 @@ private:
   std::vector<Scratch*> Free;
 };
 
-// The frame-wide inputs of the tile loop.
-struct TileJob
+} // namespace
+
+// The inputs of one Sample() call, shared by its steps and the tile loop.
+struct Sampler::Job
 {
   const TetMesh* Mesh;
   const View* V;
   const TransferFunction* TF;
   const DepthSampling* Depth;
   const SamplerOptions* Options;
+  const ParallelFor* For;
   const std::vector<VisibleCell>* Cells;
   const double* ViewPoints;
   Rect Region;
   int T;          // tile edge
   int64_t K;      // samples per chunk
   int64_t Chunks; // chunks per tile
-  int TilesX;
+  int TilesX, TilesY;
+  TileGrid Blocks; // the image's blocks (for the tile mask)
+  int64_t Tiles() const { return static_cast<int64_t>(this->TilesX) * this->TilesY; }
 };
-} // namespace
 
 struct Sampler::Buffers
 {
@@ -144,7 +151,7 @@ int64_t Sampler::RetainedBytes() const
 namespace
 {
 // Sets up the tile's pixels; returns the number of pixels with nothing to sample.
-int BeginTile(const TileJob& job, const RasterTile& tile, Scratch& s)
+int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch& s)
 {
   const View& view = *job.V;
   const DepthSampling& depth = *job.Depth;
@@ -179,7 +186,7 @@ int BeginTile(const TileJob& job, const RasterTile& tile, Scratch& s)
 }
 
 // Rasterizes the cells of one bin (tile, chunk) into s.Batch.
-void RasterizeBin(const TileJob& job,
+void RasterizeBin(const Sampler::Job& job,
   const RasterTile& tile,
   const uint32_t* cells,
   int64_t n,
@@ -233,7 +240,7 @@ inline void ClosePixel(const RasterTile& tile,
 
 // Samples the segments of s.Pending and s.Batch that start at or before sample `until`, in
 // depth order per pixel; the others stay in s.Pending. Returns the pixels that became opaque.
-int CompositeUntil(const TileJob& job,
+int CompositeUntil(const Sampler::Job& job,
   const RasterTile& tile,
   int64_t until,
   Scratch& s,
@@ -304,7 +311,7 @@ int CompositeUntil(const TileJob& job,
 }
 
 // Samples one tile: its chunks front to back, each chunk's cells rasterized once.
-void SampleTile(const TileJob& job,
+void SampleTile(const Sampler::Job& job,
   int64_t tileIndex,
   const Sampler::Buffers& bins,
   std::atomic<uint8_t>* touched,
@@ -356,23 +363,22 @@ bool Sampler::Sample(const TetMesh& mesh,
 {
   stats = SampleStats();
   out.Clear(view.Width(), view.Height());
-  Buffers& k = *this->Kept;
   const Rect reg = this->Region;
-  const int T = TileEdge(options.TileSize);
-  const std::vector<uint8_t>* cellMask = options.CellMask;
-  if (cellMask && cellMask->size() != this->Cells.size())
+  Job job;
+  job.T = TileEdge(options.TileSize);
+  job.Blocks = MakeTileGrid(view.Width(), view.Height(), job.T);
+  if (options.CellMask && options.CellMask->size() != this->Cells.size())
   {
-    error = "the cell mask has " + std::to_string(cellMask->size()) + " entries for " +
+    error = "the cell mask has " + std::to_string(options.CellMask->size()) + " entries for " +
       std::to_string(this->Cells.size()) + " visible cells";
     return false;
   }
-  const TileGrid blocks = MakeTileGrid(view.Width(), view.Height(), T);
-  const std::vector<uint8_t>* tileMask = options.TileMask;
-  if (tileMask &&
-    (tileMask->size() != static_cast<size_t>(blocks.Count()) || reg.X0 % T != 0 || reg.Y0 % T != 0))
+  if (options.TileMask &&
+    (options.TileMask->size() != static_cast<size_t>(job.Blocks.Count()) || reg.X0 % job.T != 0 ||
+      reg.Y0 % job.T != 0))
   {
-    error = "the tile mask has " + std::to_string(tileMask->size()) + " entries for " +
-      std::to_string(blocks.Count()) + " image blocks of " + std::to_string(T) +
+    error = "the tile mask has " + std::to_string(options.TileMask->size()) + " entries for " +
+      std::to_string(job.Blocks.Count()) + " image blocks of " + std::to_string(job.T) +
       " pixels, or the assessed region does not start on a block corner";
     return false;
   }
@@ -381,31 +387,40 @@ bool Sampler::Sample(const TetMesh& mesh,
   {
     return true;
   }
-  TileJob job;
   job.Mesh = &mesh;
   job.V = &view;
   job.TF = &tf;
   job.Depth = &depth;
   job.Options = &options;
+  job.For = &pfor;
   job.Cells = &this->Cells;
   job.ViewPoints = this->Points.data();
   job.Region = reg;
-  job.T = T;
   job.K =
     std::max<int64_t>(std::max(1, options.ChunkDepth), (depth.Count + MaxChunks - 1) / MaxChunks);
   job.Chunks = (depth.Count + job.K - 1) / job.K;
-  job.TilesX = (reg.X1 - reg.X0 + T - 1) / T;
-  const int tilesY = (reg.Y1 - reg.Y0 + T - 1) / T;
-  const int64_t ntiles = static_cast<int64_t>(job.TilesX) * tilesY;
-  const int64_t nrec = static_cast<int64_t>(this->Cells.size());
+  job.TilesX = (reg.X1 - reg.X0 + job.T - 1) / job.T;
+  job.TilesY = (reg.Y1 - reg.Y0 + job.T - 1) / job.T;
+  this->BinCells(job);
+  this->SampleTiles(job, stats);
+  this->GatherPartials(job, out, stats);
+  return true;
+}
 
-  // --- Binning, parallel over cells: every tile lists its cells by the depth chunk of their
-  // nearest sample.
+void Sampler::BinCells(const Job& job)
+{
+  // Parallel over cells: every tile lists its cells by the depth chunk of their nearest
+  // sample.
+  Buffers& k = *this->Kept;
+  const Rect reg = job.Region;
+  const int T = job.T;
+  const DepthSampling& depth = *job.Depth;
+  const std::vector<uint8_t>* cellMask = job.Options->CellMask;
   ParallelGroupBy<uint32_t>(
-    pfor,
-    nrec,
+    *job.For,
+    static_cast<int64_t>(this->Cells.size()),
     4096,
-    ntiles * job.Chunks,
+    job.Tiles() * job.Chunks,
     [&](int64_t i, const auto& add)
     {
       const VisibleCell& r = this->Cells[i];
@@ -429,16 +444,27 @@ bool Sampler::Sample(const TetMesh& mesh,
     },
     k.BinOffsets,
     k.BinCells);
+}
 
-  // --- Sampling and partial compositing, parallel over tiles.
+void Sampler::SampleTiles(const Job& job, SampleStats& stats)
+{
+  // Parallel over tiles, in waves: between waves the calling thread reports progress (and
+  // may be told to stop).
+  Buffers& k = *this->Kept;
+  const int64_t ntiles = job.Tiles();
+  const int64_t nrec = static_cast<int64_t>(this->Cells.size());
   k.TileOut.resize(static_cast<size_t>(ntiles));
+  for (auto& list : k.TileOut)
+  {
+    list.clear();
+  }
   if (k.TouchedSize < static_cast<size_t>(nrec))
   {
     k.Touched.reset(new std::atomic<uint8_t>[nrec]);
     k.TouchedSize = static_cast<size_t>(nrec);
   }
   std::atomic<uint8_t>* touched = k.Touched.get();
-  pfor(nrec,
+  (*job.For)(nrec,
     65536,
     [&](int64_t b, int64_t e)
     {
@@ -451,39 +477,60 @@ bool Sampler::Sample(const TetMesh& mesh,
   {
     s->Stats = SampleStats();
   }
-  pfor(ntiles,
-    1,
-    [&](int64_t tb, int64_t te)
+  const std::vector<uint8_t>* tileMask = job.Options->TileMask;
+  auto sampleRange = [&](int64_t tb, int64_t te)
+  {
+    Scratch* scratch = k.Pool.Get();
+    for (int64_t tile = tb; tile < te; ++tile)
     {
-      Scratch* scratch = k.Pool.Get();
-      for (int64_t tile = tb; tile < te; ++tile)
+      const int64_t firstBin = tile * job.Chunks;
+      if (k.BinOffsets[firstBin] == k.BinOffsets[firstBin + job.Chunks])
       {
-        std::vector<TilePartial>& list = k.TileOut[tile];
-        list.clear();
-        const int tx = static_cast<int>(tile % job.TilesX),
-                  ty = static_cast<int>(tile / job.TilesX);
-        const int64_t firstBin = tile * job.Chunks;
-        if (k.BinOffsets[firstBin] == k.BinOffsets[firstBin + job.Chunks])
-        {
-          continue; // no cell touches this tile
-        }
-        if (tileMask)
-        {
-          // The mask is over the image's blocks; this tile is block (bx, by).
-          const int bx = (reg.X0 + tx * T) / T, by = (reg.Y0 + ty * T) / T;
-          if (!(*tileMask)[static_cast<size_t>(by) * blocks.NX + bx])
-          {
-            continue;
-          }
-        }
-        SampleTile(job, tile, k, touched, *scratch, list);
+        continue; // no cell touches this tile
       }
-      k.Pool.Put(scratch);
-    });
+      // The mask is over the image's blocks; this tile is block (bx, by).
+      const int bx = (job.Region.X0 + static_cast<int>(tile % job.TilesX) * job.T) / job.T;
+      const int by = (job.Region.Y0 + static_cast<int>(tile / job.TilesX) * job.T) / job.T;
+      if (tileMask && !(*tileMask)[static_cast<size_t>(by) * job.Blocks.NX + bx])
+      {
+        continue;
+      }
+      SampleTile(job, tile, k, touched, *scratch, k.TileOut[tile]);
+    }
+    k.Pool.Put(scratch);
+  };
+  const std::function<bool(double)>* progress = job.Options->Progress;
+  const int64_t waves = progress ? std::min<int64_t>(ProgressWaves, ntiles) : 1;
+  for (int64_t w = 0; w < waves; ++w)
+  {
+    const int64_t tb = ntiles * w / waves, te = ntiles * (w + 1) / waves;
+    (*job.For)(te - tb, 1, [&](int64_t b, int64_t e) { sampleRange(tb + b, tb + e); });
+    if (progress && !(*progress)(static_cast<double>(te) / ntiles) && te < ntiles)
+    {
+      stats.Aborted = true;
+      break;
+    }
+  }
+  for (const auto& s : k.Pool.All)
+  {
+    stats.Samples += s->Stats.Samples;
+    stats.Segments += s->Stats.Segments;
+    stats.ExactTests += s->Stats.ExactTests;
+    stats.TerminatedRays += s->Stats.TerminatedRays;
+    stats.PeakSampleBytes += s->Bytes();
+  }
+  for (int64_t i = 0; i < nrec; ++i)
+  {
+    stats.CellsSampled += touched[i].load(std::memory_order_relaxed);
+  }
+}
 
-  // --- Gather the partials per pixel (a tile lists a pixel's partials in depth order).
+void Sampler::GatherPartials(const Job& job, PartialImage& out, SampleStats& stats)
+{
+  // A tile lists a pixel's partials in depth order.
+  Buffers& k = *this->Kept;
   GroupBy<Partial>(
-    static_cast<int64_t>(view.Width()) * view.Height(),
+    static_cast<int64_t>(job.V->Width()) * job.V->Height(),
     [&](const auto& add)
     {
       for (const auto& list : k.TileOut)
@@ -497,20 +544,6 @@ bool Sampler::Sample(const TetMesh& mesh,
     out.Offsets,
     out.Partials,
     k.Cursor);
-
-  for (const auto& s : k.Pool.All)
-  {
-    stats.Samples += s->Stats.Samples;
-    stats.Segments += s->Stats.Segments;
-    stats.ExactTests += s->Stats.ExactTests;
-    stats.TerminatedRays += s->Stats.TerminatedRays;
-    stats.PeakSampleBytes += s->Bytes();
-  }
   stats.Partials = static_cast<int64_t>(out.Partials.size());
-  for (int64_t i = 0; i < nrec; ++i)
-  {
-    stats.CellsSampled += touched[i].load(std::memory_order_relaxed);
-  }
-  return true;
 }
 } // namespace hvr

@@ -34,6 +34,7 @@
 #include "HvrView.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,9 @@ struct SamplerOptions
   /// only blocks with a non-zero byte are sampled (the tiles this rank owns). The region of
   /// the last Assess() must then start on a block corner.
   const std::vector<uint8_t>* TileMask = nullptr;
+  /// Optional: called on the calling thread between waves of tiles with the fraction of the
+  /// tiles sampled so far; returning false stops the sampling there (SampleStats::Aborted).
+  const std::function<bool(double)>* Progress = nullptr;
 };
 
 struct AssessStats
@@ -85,6 +89,7 @@ struct SampleStats
   int64_t ExactTests = 0;      ///< samples decided by the exact predicates
   int64_t PeakSampleBytes = 0; ///< sample storage (all threads) at its peak
   int64_t TerminatedRays = 0;
+  bool Aborted = false; ///< SamplerOptions::Progress stopped the sampling
 };
 
 /// Partial composites of a frame, grouped by pixel, in depth order within a pixel.
@@ -162,8 +167,12 @@ public:
   int64_t RetainedBytes() const;
 
   struct Buffers; ///< the buffers kept from frame to frame (HvrSampler.cxx)
+  struct Job;     ///< one Sample() call's inputs (HvrSampler.cxx)
 
 private:
+  void BinCells(const Job& job);
+  void SampleTiles(const Job& job, SampleStats& stats);
+  void GatherPartials(const Job& job, PartialImage& out, SampleStats& stats);
   void ProjectPoints(const TetMesh& mesh,
     const View& view,
     const TransferFunction& tf,

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -369,6 +370,67 @@ TEST(Distributed, MalformedMessagesFailTheFrameEverywhere)
     EXPECT_NE(run.Errors[2].find("from rank 1"), std::string::npos) << run.Errors[2];
     EXPECT_FALSE(run.Errors[0].empty());
   }
+}
+
+TEST(Distributed, AnAbortOnOneRankStopsEveryRankWithoutDeadlock)
+{
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const OwnedMesh mesh = hvrtest::HexBlock(6, lo, hi, [](double x, double, double) { return x; });
+  const double centre[3] = { 0.5, 0.5, 0.5 };
+  hvr::View view;
+  ASSERT_TRUE(view.Set(Perspective(2.0, centre), 96, 80));
+  const auto tf = RampTF(0.8f, 0.2f);
+  for (int n : { 1, 3 })
+  {
+    std::vector<OwnedMesh> pieces;
+    for (int r = 0; r < n; ++r)
+    {
+      pieces.push_back(Piece(
+        mesh, [&](size_t t) { return static_cast<int>(t % n) == r; }, r));
+    }
+    for (double threshold : { -1.0, 0.0 })
+    {
+      std::vector<hvr::FrameResult> res(n);
+      std::vector<std::vector<double>> progress(n);
+      hvrtest::RunRanks(n,
+        [&](int rank, hvrtest::ThreadComm& comm)
+        {
+          hvr::FrameOptions o;
+          o.Sampling.SamplesPerRay = 64;
+          o.Sampling.TileSize = 16;
+          o.Threshold = threshold;
+          int asked = 0;
+          // The last rank asks to stop at its second check; the others never do.
+          o.Abort = [&, rank]() { return rank == n - 1 && ++asked >= 2; };
+          o.Progress = [&, rank](double f) { progress[rank].push_back(f); };
+          hvr::Frame frame;
+          frame.Render(pieces[rank].View(), view, tf, o, comm, hvr::SequentialFor(), res[rank]);
+        });
+      for (int r = 0; r < n; ++r)
+      {
+        EXPECT_TRUE(res[r].Ok) << res[r].Error;
+        EXPECT_TRUE(res[r].Aborted) << "rank " << r << " of " << n << ", threshold " << threshold;
+        EXPECT_TRUE(res[r].RGBA.empty());
+        EXPECT_TRUE(std::is_sorted(progress[r].begin(), progress[r].end()));
+        EXPECT_FALSE(progress[r].empty());
+      }
+    }
+  }
+  // Without an abort the progress reaches 1 and the picture is made.
+  hvr::FrameOptions o;
+  o.Sampling.SamplesPerRay = 64;
+  std::vector<double> progress;
+  o.Progress = [&](double f) { progress.push_back(f); };
+  o.Abort = []() { return false; };
+  hvr::SelfCommunicator self;
+  hvr::Frame frame;
+  hvr::FrameResult r;
+  ASSERT_TRUE(frame.Render(mesh.View(), view, tf, o, self, hvr::SequentialFor(), r));
+  EXPECT_FALSE(r.Aborted);
+  EXPECT_EQ(r.RGBA.size(), 96u * 80 * 4);
+  ASSERT_FALSE(progress.empty());
+  EXPECT_EQ(progress.back(), 1.0);
+  EXPECT_GT(progress.size(), 5u); // waves of tiles in between
 }
 
 TEST(Wire, RoundTripsAndRejectsBadInput)
