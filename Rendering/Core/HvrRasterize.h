@@ -39,6 +39,10 @@ struct RasterTile
   int X0 = 0, Y0 = 0, W = 0, H = 0; ///< pixels [X0, X0 + W) x [Y0, Y0 + H)
   /// Per tile pixel (row-major): the last sample its ray may take (-1: none, e.g. opaque).
   const int32_t* LastSample = nullptr;
+  /// View::RayA of every image column and View::RayB of every image row (the same values,
+  /// without a division per pixel).
+  const double* RayA = nullptr;
+  const double* RayB = nullptr;
 };
 
 /// Pixel rectangle (inclusive) of a cell inside the tile, and its sample range.

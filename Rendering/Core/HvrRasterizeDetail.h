@@ -131,11 +131,12 @@ inline void EmitPixel(const View& view,
       s0 = t.SC + g * ds.Depth(first);
       slope = g * ds.Step;
     }
-    out.push_back({ local,
-      static_cast<int32_t>(first),
-      static_cast<int32_t>(last),
-      static_cast<float>(s0),
-      static_cast<float>(slope) });
+    Segment& g = out.emplace_back(); // field by field: no store-forwarding stall
+    g.Pixel = local;
+    g.First = static_cast<int32_t>(first);
+    g.Last = static_cast<int32_t>(last);
+    g.Value = static_cast<float>(s0);
+    g.Slope = static_cast<float>(slope);
   };
   int64_t run = -1; // first sample of the run of inside samples being built
   auto decide = [&](int64_t k, bool inside)

@@ -92,8 +92,8 @@ void RasterizeCellSIMD(const View& view,
       {
         continue; // this ray takes no sample of the cell
       }
-      av[n] = view.RayA(px[n]);
-      bv[n] = view.RayB(py[n]);
+      av[n] = tile.RayA[px[n]];
+      bv[n] = tile.RayB[py[n]];
       lov[n] = static_cast<double>(cell.K0);
       hiv[n] = static_cast<double>(hi);
       ++n;
@@ -217,11 +217,14 @@ void RasterizeCellSIMD(const View& view,
       }
       if (ksLoS[l] == kpLoS[l] && ksHiS[l] == kpHiS[l])
       {
-        out.push_back({ local[l],
-          static_cast<int32_t>(kpLoS[l]),
-          static_cast<int32_t>(kpHiS[l]),
-          static_cast<float>(s0S[l]),
-          static_cast<float>(slopeS[l]) });
+        // Field by field into place: a whole Segment built on the stack and copied stalls on
+        // store forwarding (measured: a fifth of this function's time).
+        Segment& g = out.emplace_back();
+        g.Pixel = local[l];
+        g.First = static_cast<int32_t>(kpLoS[l]);
+        g.Last = static_cast<int32_t>(kpHiS[l]);
+        g.Value = static_cast<float>(s0S[l]);
+        g.Slope = static_cast<float>(slopeS[l]);
         continue;
       }
       detail::RayBounds r;

@@ -56,7 +56,7 @@ namespace HWY_NAMESPACE
 {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Colours and transmittances exp(-tau L) of one vector of samples of scalars sv, with the
+// Colours and log transmittances -tau L of one vector of samples of scalars sv, with the
 // arithmetic of TransferFunction::Lookup lane by lane.
 template<class D>
 HWY_INLINE void Shade(D d,
@@ -66,7 +66,7 @@ HWY_INLINE void Shade(D d,
   float* HWY_RESTRICT r,
   float* HWY_RESTRICT g,
   float* HWY_RESTRICT b,
-  float* HWY_RESTRICT e)
+  float* HWY_RESTRICT nl)
 {
   const hn::RebindToSigned<D> di;
   auto x = hn::Mul(
@@ -75,51 +75,86 @@ HWY_INLINE void Shade(D d,
   auto i = hn::ConvertTo(di, x); // truncation, as static_cast<int>
   i = hn::Min(i, hn::Set(di, tf.LastEntry() - 1));
   const auto f = hn::Sub(x, hn::ConvertTo(d, i));
-  const float* table = tf.EntryData();
   hn::Vec<D> e0[4], e1[4];
   const int32_t lo = hn::GetLane(hn::MinOfLanes(di, i));
-  if (lo == hn::GetLane(hn::MaxOfLanes(di, i)))
+  const int32_t span = hn::GetLane(hn::MaxOfLanes(di, i)) - lo;
+  if (span == 0)
   {
     // Every lane reads the same two entries (a ray's scalar changes little between samples).
     for (int c = 0; c < 4; ++c)
     {
-      e0[c] = hn::Set(d, table[4 * lo + c]);
-      e1[c] = hn::Set(d, table[4 * lo + 4 + c]);
+      const float* ch = tf.ChannelData(c) + lo;
+      e0[c] = hn::Set(d, ch[0]);
+      e1[c] = hn::Set(d, ch[1]);
+    }
+  }
+  else if (span + 1 < static_cast<int32_t>(hn::Lanes(d)))
+  {
+    // The lanes' entries lie within one vector of the table: permutes, not gathers.
+    const auto at = hn::IndicesFromVec(d, hn::Sub(i, hn::Set(di, lo)));
+    for (int c = 0; c < 4; ++c)
+    {
+      const float* ch = tf.ChannelData(c) + lo;
+      e0[c] = hn::TableLookupLanes(hn::LoadU(d, ch), at);
+      e1[c] = hn::TableLookupLanes(hn::LoadU(d, ch + 1), at);
     }
   }
   else
   {
-    const auto base = hn::ShiftLeft<2>(i);
     for (int c = 0; c < 4; ++c)
     {
-      e0[c] = hn::GatherIndex(d, table + c, base);
-      e1[c] = hn::GatherIndex(d, table + 4 + c, base);
+      e0[c] = hn::GatherIndex(d, tf.ChannelData(c), i);
+      e1[c] = hn::GatherIndex(d, tf.ChannelData(c) + 1, i);
     }
   }
   auto lerp = [&](int c) { return hn::Add(e0[c], hn::Mul(f, hn::Sub(e1[c], e0[c]))); };
   hn::StoreU(lerp(0), d, r);
   hn::StoreU(lerp(1), d, g);
   hn::StoreU(lerp(2), d, b);
-  hn::StoreU(hn::Exp(d, hn::Mul(hn::Neg(lerp(3)), hn::Set(d, length))), d, e);
+  hn::StoreU(hn::Mul(hn::Neg(lerp(3)), hn::Set(d, length)), d, nl);
 }
 
-// Sum of x[i] w[i] over [a, c).
+// Inclusive prefix sums of the lanes (Hillis-Steele: log2(lanes) shifted adds).
 template<class D>
-HWY_INLINE float Dot(D d,
-  const float* HWY_RESTRICT x,
-  const float* HWY_RESTRICT w,
-  int32_t a,
-  int32_t c)
+struct LaneScan
 {
-  const int32_t lanes = static_cast<int32_t>(hn::Lanes(d));
-  auto sum = hn::Zero(d);
-  for (int32_t q = a; q < c; q += lanes)
+  static constexpr size_t MaxLanes = HWY_MAX_BYTES / sizeof(float);
+  using Indices = decltype(hn::SetTableIndices(D(), static_cast<const int32_t*>(nullptr)));
+  Indices Shift[8];
+  hn::Mask<D> Keep[8];
+  int Steps = 0;
+  explicit LaneScan(D d)
   {
-    const auto m = hn::FirstN(d, static_cast<size_t>(c - q));
-    sum = hn::MulAdd(hn::LoadU(d, x + q), hn::IfThenElseZero(m, hn::LoadU(d, w + q)), sum);
+    const int lanes = static_cast<int>(hn::Lanes(d));
+    const auto iota = hn::Iota(d, 0.f);
+    for (int k = 1; k < lanes; k *= 2)
+    {
+      int32_t idx[MaxLanes];
+      for (int l = 0; l < lanes; ++l)
+      {
+        idx[l] = l >= k ? l - k : 0;
+      }
+      this->Shift[this->Steps] = hn::SetTableIndices(d, idx);
+      this->Keep[this->Steps] = hn::Ge(iota, hn::Set(d, static_cast<float>(k)));
+      ++this->Steps;
+    }
   }
-  return hn::GetLane(hn::SumOfLanes(d, sum));
-}
+  hn::Vec<D> Inclusive(hn::Vec<D> x) const
+  {
+    for (int s = 0; s < this->Steps; ++s)
+    {
+      x = hn::Add(x, hn::IfThenElseZero(this->Keep[s], hn::TableLookupLanes(x, this->Shift[s])));
+    }
+    return x;
+  }
+  /// Lanes moved up by one, lane 0 set to `first`.
+  hn::Vec<D> Previous(D d, hn::Vec<D> x, float first) const
+  {
+    return this->Steps
+      ? hn::IfThenElse(this->Keep[0], hn::TableLookupLanes(x, this->Shift[0]), hn::Set(d, first))
+      : hn::Set(d, first);
+  }
+};
 
 // The samples of a window of segments, flattened: consecutive pieces of segments, their
 // scalars first, then their colours, transmittances and weights.
@@ -139,7 +174,8 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
   const hn::ScalableTag<float> d;
   constexpr size_t Pad = HWY_MAX_BYTES / sizeof(float);
   HWY_ALIGN float sv[Window + Pad], r[Window + Pad], g[Window + Pad], b[Window + Pad],
-    e[Window + Pad], w[Window + Pad];
+    nl[Window + Pad], tr[Pad];
+  const LaneScan<decltype(d)> scan(d);
   Piece pieces[Window];
   const int32_t lanes = static_cast<int32_t>(hn::Lanes(d));
   const auto iota = hn::Iota(d, 0.f);
@@ -178,58 +214,71 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
     // 2. Colours and transmittances.
     for (int32_t q = 0; q < fill; q += lanes)
     {
-      Shade(d, tf, ray.Length, sv + q, r + q, g + q, b + q, e + q);
+      Shade(d, tf, ray.Length, sv + q, r + q, g + q, b + q, nl + q);
     }
-    // 3. Front to back: weights w = T (1 - e), T <- T e, along each partial.
-    int32_t run = 0; // the open partial's first sample in the window not yet in its colour
-    auto flush = [&](int32_t end)
+    // 3. Front to back, a run of contiguous pieces (one partial) at a time: the partial's
+    // transmittance after each sample is T exp(prefix sum of -tau L), a sample's weight the
+    // transmittance it removes; lanes past the run add nothing (their -tau L is zero).
+    int32_t p = 0;
+    while (p < np && !ray.Done)
     {
-      if (ray.HasOpen && end > run)
+      const Segment& s0 = segs[pieces[p].Segment];
+      if (pieces[p].From == 0 && !(ray.HasOpen && s0.First == ray.Open.Last + 1))
       {
-        ray.Open.R += Dot(d, r, w, run, end);
-        ray.Open.G += Dot(d, g, w, run, end);
-        ray.Open.B += Dot(d, b, w, run, end);
+        ContinueOrOpen(ray, s0.First, closed);
       }
-      run = end;
-    };
-    float stopT = StopTransmittance(stop, ray.Front);
-    for (int32_t p = 0; p < np && !ray.Done; ++p)
-    {
-      const Piece& pc = pieces[p];
-      const Segment& s = segs[pc.Segment];
-      if (pc.From == 0 && !(ray.HasOpen && s.First == ray.Open.Last + 1))
+      int32_t q = p + 1;
+      while (q < np &&
+        (pieces[q].From != 0 ||
+          segs[pieces[q].Segment].First == segs[pieces[q - 1].Segment].Last + 1))
       {
-        flush(pc.At);
-        ContinueOrOpen(ray, s.First, closed);
-        stopT = StopTransmittance(stop, ray.Front);
+        ++q;
       }
+      const int32_t a = pieces[p].At, end = pieces[q - 1].At + pieces[q - 1].Count;
+      const float stopT = StopTransmittance(stop, ray.Front);
       float T = ray.OpenT;
-      int32_t l = pc.At;
-      const int32_t end = pc.At + pc.Count;
-      for (; l < end; ++l)
+      auto sumR = hn::Zero(d), sumG = hn::Zero(d), sumB = hn::Zero(d);
+      int32_t last = end - 1; // window position of the last sample taken
+      for (int32_t j = a; j < end; j += lanes)
       {
-        w[l] = T * (1.f - e[l]);
-        T *= e[l];
-        if (T <= stopT)
+        const auto valid = hn::FirstN(d, static_cast<size_t>(end - j));
+        const auto x = hn::IfThenElseZero(valid, hn::LoadU(d, nl + j));
+        const auto t = hn::Mul(hn::Set(d, T), hn::Exp(d, scan.Inclusive(x)));
+        auto w = hn::Sub(scan.Previous(d, t, T), t);
+        hn::Store(t, d, tr);
+        const auto stopping = hn::And(valid, hn::Le(t, hn::Set(d, stopT)));
+        int32_t lastLane = end - j < lanes ? end - j - 1 : lanes - 1;
+        if (!hn::AllFalse(d, stopping))
         {
+          lastLane = static_cast<int32_t>(hn::FindFirstTrue(d, stopping));
+          w = hn::IfThenElseZero(hn::Le(iota, hn::Set(d, static_cast<float>(lastLane))), w);
           ray.Done = true;
-          ++l;
+        }
+        // Lanes past the run may be past what was shaded: never let them in, not even as 0 x NaN.
+        sumR = hn::MulAdd(hn::IfThenElseZero(valid, hn::LoadU(d, r + j)), w, sumR);
+        sumG = hn::MulAdd(hn::IfThenElseZero(valid, hn::LoadU(d, g + j)), w, sumG);
+        sumB = hn::MulAdd(hn::IfThenElseZero(valid, hn::LoadU(d, b + j)), w, sumB);
+        T = tr[lastLane];
+        if (ray.Done)
+        {
+          last = j + lastLane;
           break;
         }
       }
-      const int32_t count = l - pc.At;
+      ray.Open.R += hn::GetLane(hn::SumOfLanes(d, sumR));
+      ray.Open.G += hn::GetLane(hn::SumOfLanes(d, sumG));
+      ray.Open.B += hn::GetLane(hn::SumOfLanes(d, sumB));
       ray.OpenT = T;
       ray.Open.A = 1.f - T;
-      ray.Open.Last = s.First + pc.From + count - 1;
-      taken += count;
-      if (ray.Done)
+      // The sample the run ended on.
+      int32_t k = p;
+      while (k + 1 < q && pieces[k + 1].At <= last)
       {
-        flush(l);
+        ++k;
       }
-    }
-    if (!ray.Done)
-    {
-      flush(fill);
+      ray.Open.Last = segs[pieces[k].Segment].First + pieces[k].From + (last - pieces[k].At);
+      taken += last - a + 1;
+      p = q;
     }
   }
   return taken;

@@ -48,6 +48,7 @@ struct Scratch
   std::vector<RayState> Pixels;
   std::vector<int32_t> LastSample;
   std::vector<Partial> Closed;
+  std::vector<uint32_t> Order;
   SampleStats Stats;
   int64_t Bytes() const
   {
@@ -56,7 +57,7 @@ struct Scratch
         sizeof(Segment) +
       (this->Offsets.capacity() + this->Cursor.capacity()) * sizeof(int64_t) +
       this->Pixels.capacity() * sizeof(RayState) + this->Closed.capacity() * sizeof(Partial) +
-      this->LastSample.capacity() * sizeof(int32_t));
+      this->LastSample.capacity() * sizeof(int32_t) + this->Order.capacity() * sizeof(uint32_t));
   }
 };
 
@@ -117,6 +118,7 @@ struct Sampler::Buffers
   std::unique_ptr<std::atomic<uint8_t>[]> Touched;
   size_t TouchedSize = 0;
   std::vector<int64_t> Cursor;
+  std::vector<double> RayA, RayB; // View::RayA of every column, RayB of every row
   ScratchPool Pool;
 };
 
@@ -185,17 +187,25 @@ int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch& s)
   return done;
 }
 
-// Rasterizes the cells of one bin (tile, chunk) into s.Batch.
+// Rasterizes the cells of one bin (tile, chunk) into s.Batch, nearest first: a pixel's
+// segments then come nearly in depth order, and ordering them is nearly free (measured at
+// zoom-in on the 1M-cell scene: the per-pixel insertion sort took 14% of a frame unsorted).
 void RasterizeBin(const Sampler::Job& job,
   const RasterTile& tile,
-  const uint32_t* cells,
+  const uint32_t* bin,
   int64_t n,
   std::atomic<uint8_t>* touched,
   Scratch& s)
 {
+  const std::vector<VisibleCell>& all = *job.Cells;
+  s.Order.assign(bin, bin + n);
+  std::sort(s.Order.begin(),
+    s.Order.end(),
+    [&](uint32_t x, uint32_t y) { return all[x].ZMin < all[y].ZMin; });
+  const uint32_t* cells = s.Order.data();
   for (int64_t e = 0; e < n; ++e)
   {
-    const VisibleCell& r = (*job.Cells)[cells[e]];
+    const VisibleCell& r = all[cells[e]];
     TetSetup setup;
     if (!setup.Init(*job.Mesh, job.ViewPoints, r.Tet(), r.Orientation()))
     {
@@ -328,6 +338,8 @@ void SampleTile(const Sampler::Job& job,
   const int npix = tile.W * tile.H;
   int done = BeginTile(job, tile, s);
   tile.LastSample = s.LastSample.data();
+  tile.RayA = bins.RayA.data();
+  tile.RayB = bins.RayB.data();
   s.Pending.clear();
   const int64_t first = tileIndex * job.Chunks;
   const int64_t S = job.Depth->Count;
@@ -401,6 +413,17 @@ bool Sampler::Sample(const TetMesh& mesh,
   job.Chunks = (depth.Count + job.K - 1) / job.K;
   job.TilesX = (reg.X1 - reg.X0 + job.T - 1) / job.T;
   job.TilesY = (reg.Y1 - reg.Y0 + job.T - 1) / job.T;
+  Buffers& k = *this->Kept;
+  k.RayA.resize(view.Width());
+  k.RayB.resize(view.Height());
+  for (int x = 0; x < view.Width(); ++x)
+  {
+    k.RayA[x] = view.RayA(x);
+  }
+  for (int y = 0; y < view.Height(); ++y)
+  {
+    k.RayB[y] = view.RayB(y);
+  }
   this->BinCells(job);
   this->SampleTiles(job, stats);
   this->GatherPartials(job, out, stats);

@@ -15,6 +15,10 @@ bool TransferFunction::Set(double lo,
   const size_t n = opacity.size();
   this->Entries.clear();
   this->Tau.clear();
+  for (auto& c : this->Channels)
+  {
+    c.clear();
+  }
   this->NextVisible.clear();
   if (n < 2 || rgb.size() != 3 * n || !(unitDistance > 0) || !std::isfinite(lo) ||
     !std::isfinite(hi))
@@ -44,6 +48,14 @@ bool TransferFunction::Set(double lo,
     a = std::isfinite(a) ? std::min(std::max(a, 0.f), 1.f) : 0.f;
     this->Tau[i] = static_cast<float>(a / unitDistance);
     this->Entries[4 * i + 3] = this->Tau[i];
+  }
+  for (int c = 0; c < 4; ++c)
+  {
+    this->Channels[c].resize(n + ChannelPadding);
+    for (size_t i = 0; i < n + ChannelPadding; ++i)
+    {
+      this->Channels[c][i] = this->Entries[4 * std::min(i, n - 1) + c];
+    }
   }
   this->NextVisible.assign(n + 1, static_cast<int>(n));
   for (size_t i = n; i-- > 0;)

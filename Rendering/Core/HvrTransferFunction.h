@@ -63,6 +63,10 @@ public:
   /// 0, LastEntry()).
   ///@{
   const float* EntryData() const { return this->Entries.data(); }
+  /// Channel c (0..3: r, g, b, tau) of every entry, contiguous, followed by ChannelPadding
+  /// copies of the last entry (so that a vector load may start at any entry).
+  const float* ChannelData(int c) const { return this->Channels[c].data(); }
+  static constexpr int ChannelPadding = 64;
   float CoordinateOffset() const { return this->LoF; }
   float CoordinateScale() const { return this->ScaleF; }
   int LastEntry() const { return this->Last; }
@@ -79,6 +83,7 @@ private:
   float LoF = 0, ScaleF = 1, LastF = 1;
   int Last = 1;
   std::vector<float> Entries; // r, g, b, tau per entry
+  std::vector<float> Channels[4];
   std::vector<float> Tau;
   std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
 };

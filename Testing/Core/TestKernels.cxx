@@ -77,6 +77,17 @@ void CompareRasterizers(const hvrtest::OwnedMesh& mesh,
     l = rng() % 4 == 0 ? lim(rng) : samples - 1; // some rays stop at opaque geometry
   }
   tile.LastSample = last.data();
+  std::vector<double> ra(tile.W), rb(tile.H);
+  for (int x = 0; x < tile.W; ++x)
+  {
+    ra[x] = view.RayA(x);
+  }
+  for (int y = 0; y < tile.H; ++y)
+  {
+    rb[y] = view.RayB(y);
+  }
+  tile.RayA = ra.data();
+  tile.RayB = rb.data();
   for (int64_t c = 0; c < m.NumberOfTets; ++c)
   {
     hvr::TetSetup t;
