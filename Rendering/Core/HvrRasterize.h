@@ -33,14 +33,19 @@ struct Segment
   float Slope;         ///< scalar change per sample
 };
 
+/// Entries past their end that LastSample and RayA must have (a vector load may start at the
+/// last pixel of a row).
+constexpr int RasterPadding = 16;
+
 /// The tile a cell is rasterized into.
 struct RasterTile
 {
   int X0 = 0, Y0 = 0, W = 0, H = 0; ///< pixels [X0, X0 + W) x [Y0, Y0 + H)
-  /// Per tile pixel (row-major): the last sample its ray may take (-1: none, e.g. opaque).
+  /// Per tile pixel (row-major): the last sample its ray may take (-1: none, e.g. opaque);
+  /// W H + RasterPadding entries.
   const int32_t* LastSample = nullptr;
-  /// View::RayA of every image column and View::RayB of every image row (the same values,
-  /// without a division per pixel).
+  /// View::RayA of every image column (width + RasterPadding entries) and View::RayB of
+  /// every image row: the same values, without a division per pixel.
   const double* RayA = nullptr;
   const double* RayB = nullptr;
 };

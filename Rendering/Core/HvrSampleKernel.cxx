@@ -175,7 +175,7 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
   constexpr size_t Pad = HWY_MAX_BYTES / sizeof(float);
   HWY_ALIGN float sv[Window + Pad], r[Window + Pad], g[Window + Pad], b[Window + Pad],
     nl[Window + Pad], tr[Pad];
-  const LaneScan<decltype(d)> scan(d);
+  static const LaneScan<decltype(d)> scan(d); // index tables: once, not per ray
   Piece pieces[Window];
   const int32_t lanes = static_cast<int32_t>(hn::Lanes(d));
   const auto iota = hn::Iota(d, 0.f);

@@ -49,6 +49,7 @@ struct Scratch
   std::vector<int32_t> LastSample;
   std::vector<Partial> Closed;
   std::vector<uint32_t> Order;
+  std::vector<int32_t> Waiting; // per pixel: how many of its segments came from Pending
   SampleStats Stats;
   int64_t Bytes() const
   {
@@ -57,7 +58,8 @@ struct Scratch
         sizeof(Segment) +
       (this->Offsets.capacity() + this->Cursor.capacity()) * sizeof(int64_t) +
       this->Pixels.capacity() * sizeof(RayState) + this->Closed.capacity() * sizeof(Partial) +
-      this->LastSample.capacity() * sizeof(int32_t) + this->Order.capacity() * sizeof(uint32_t));
+      this->LastSample.capacity() * sizeof(int32_t) +
+      (this->Order.capacity() + this->Waiting.capacity()) * sizeof(uint32_t));
   }
 };
 
@@ -159,7 +161,7 @@ int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch& s)
   const DepthSampling& depth = *job.Depth;
   const int npix = tile.W * tile.H;
   s.Pixels.resize(npix);
-  s.LastSample.resize(npix);
+  s.LastSample.assign(npix + RasterPadding, -1);
   int done = 0;
   for (int j = 0; j < tile.H; ++j)
   {
@@ -273,6 +275,11 @@ int CompositeUntil(const Sampler::Job& job,
     s.Offsets,
     s.Sorted,
     s.Cursor);
+  s.Waiting.assign(npix, 0);
+  for (const Segment& g : s.Pending)
+  {
+    ++s.Waiting[g.Pixel];
+  }
   s.Pending.clear();
   int done = 0;
   const float stop = job.Options->TerminationOpacity;
@@ -285,16 +292,31 @@ int CompositeUntil(const Sampler::Job& job,
     {
       continue;
     }
-    for (int32_t i = 1; i < n; ++i)
+    // The waiting segments come first and are sorted already; sort the new ones (nearly
+    // in order: their cells were rasterized nearest first) and merge the two runs.
+    const int32_t waiting = s.Waiting[p];
+    auto byFirst = [](const Segment& x, const Segment& y) { return x.First < y.First; };
+    if (n - waiting > 16)
     {
-      const Segment g = list[i];
-      int32_t j = i - 1;
-      while (j >= 0 && list[j].First > g.First)
+      std::sort(list + waiting, list + n, byFirst);
+    }
+    else
+    {
+      for (int32_t i = waiting + 1; i < n; ++i)
       {
-        list[j + 1] = list[j];
-        --j;
+        const Segment g = list[i];
+        int32_t j = i - 1;
+        while (j >= waiting && list[j].First > g.First)
+        {
+          list[j + 1] = list[j];
+          --j;
+        }
+        list[j + 1] = g;
       }
-      list[j + 1] = g;
+    }
+    if (waiting > 0 && waiting < n && list[waiting].First < list[waiting - 1].First)
+    {
+      std::inplace_merge(list, list + waiting, list + n, byFirst);
     }
     int32_t ready = 0;
     while (ready < n && list[ready].First <= until)
@@ -414,11 +436,11 @@ bool Sampler::Sample(const TetMesh& mesh,
   job.TilesX = (reg.X1 - reg.X0 + job.T - 1) / job.T;
   job.TilesY = (reg.Y1 - reg.Y0 + job.T - 1) / job.T;
   Buffers& k = *this->Kept;
-  k.RayA.resize(view.Width());
+  k.RayA.resize(view.Width() + RasterPadding);
   k.RayB.resize(view.Height());
-  for (int x = 0; x < view.Width(); ++x)
+  for (int x = 0; x < view.Width() + RasterPadding; ++x)
   {
-    k.RayA[x] = view.RayA(x);
+    k.RayA[x] = view.RayA(std::min(x, view.Width() - 1));
   }
   for (int y = 0; y < view.Height(); ++y)
   {

@@ -70,17 +70,17 @@ void CompareRasterizers(const hvrtest::OwnedMesh& mesh,
   hvr::RasterTile tile;
   tile.W = view.Width();
   tile.H = view.Height();
-  std::vector<int32_t> last(static_cast<size_t>(tile.W) * tile.H);
+  std::vector<int32_t> last(static_cast<size_t>(tile.W) * tile.H + hvr::RasterPadding, -1);
   std::uniform_int_distribution<int> lim(-1, samples - 1);
-  for (auto& l : last)
+  for (size_t i = 0; i + hvr::RasterPadding < last.size(); ++i)
   {
-    l = rng() % 4 == 0 ? lim(rng) : samples - 1; // some rays stop at opaque geometry
+    last[i] = rng() % 4 == 0 ? lim(rng) : samples - 1; // some rays stop at opaque geometry
   }
   tile.LastSample = last.data();
-  std::vector<double> ra(tile.W), rb(tile.H);
-  for (int x = 0; x < tile.W; ++x)
+  std::vector<double> ra(tile.W + hvr::RasterPadding), rb(tile.H);
+  for (int x = 0; x < tile.W + hvr::RasterPadding; ++x)
   {
-    ra[x] = view.RayA(x);
+    ra[x] = view.RayA(std::min(x, tile.W - 1));
   }
   for (int y = 0; y < tile.H; ++y)
   {
