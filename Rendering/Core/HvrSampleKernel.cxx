@@ -75,7 +75,8 @@ HWY_INLINE void Shade(D d,
   auto i = hn::ConvertTo(di, x); // truncation, as static_cast<int>
   i = hn::Min(i, hn::Set(di, tf.LastEntry() - 1));
   const auto f = hn::Sub(x, hn::ConvertTo(d, i));
-  hn::Vec<D> e0[4], e1[4];
+  hn::Vec<D> e0[4], e1[4], step[4];
+  bool stepped[4] = { false, false, false, false };
   const int32_t lo = hn::GetLane(hn::MinOfLanes(di, i));
   const int32_t span = hn::GetLane(hn::MaxOfLanes(di, i)) - lo;
   if (span == 0)
@@ -99,6 +100,7 @@ HWY_INLINE void Shade(D d,
       e1[c] = hn::TableLookupLanes(hn::LoadU(d, ch + 1), at);
     }
   }
+#if HWY_TARGET == HWY_SCALAR
   else
   {
     for (int c = 0; c < 4; ++c)
@@ -107,7 +109,30 @@ HWY_INLINE void Shade(D d,
       e1[c] = hn::GatherIndex(d, tf.ChannelData(c) + 1, i);
     }
   }
-  auto lerp = [&](int c) { return hn::Add(e0[c], hn::Mul(f, hn::Sub(e1[c], e0[c]))); };
+#else
+  else
+  {
+    // One 64-bit gather per lane and channel fetches both ends (v_i, v_i+1 - v_i) of the
+    // interpolation: half the loads of two 32-bit gathers.
+    const hn::Half<D> dh;
+    const hn::Rebind<double, decltype(dh)> d64;
+    const hn::Rebind<int64_t, decltype(dh)> di64;
+    const hn::Half<decltype(di)> dih;
+    const auto iLo = hn::PromoteTo(di64, hn::LowerHalf(dih, i));
+    const auto iHi = hn::PromoteTo(di64, hn::UpperHalf(dih, i));
+    for (int c = 0; c < 4; ++c)
+    {
+      const double* pairs = reinterpret_cast<const double*>(tf.PairData(c));
+      const auto lo64 = hn::BitCast(d, hn::GatherIndex(d64, pairs, iLo));
+      const auto hi64 = hn::BitCast(d, hn::GatherIndex(d64, pairs, iHi));
+      e0[c] = hn::ConcatEven(d, hi64, lo64);
+      step[c] = hn::ConcatOdd(d, hi64, lo64);
+      stepped[c] = true;
+    }
+  }
+#endif
+  auto lerp = [&](int c)
+  { return hn::Add(e0[c], hn::Mul(f, stepped[c] ? step[c] : hn::Sub(e1[c], e0[c]))); };
   hn::StoreU(lerp(0), d, r);
   hn::StoreU(lerp(1), d, g);
   hn::StoreU(lerp(2), d, b);

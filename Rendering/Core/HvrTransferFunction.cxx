@@ -15,9 +15,10 @@ bool TransferFunction::Set(double lo,
   const size_t n = opacity.size();
   this->Entries.clear();
   this->Tau.clear();
-  for (auto& c : this->Channels)
+  for (int c = 0; c < 4; ++c)
   {
-    c.clear();
+    this->Channels[c].clear();
+    this->Pairs[c].clear();
   }
   this->NextVisible.clear();
   if (n < 2 || rgb.size() != 3 * n || !(unitDistance > 0) || !std::isfinite(lo) ||
@@ -51,6 +52,13 @@ bool TransferFunction::Set(double lo,
   }
   for (int c = 0; c < 4; ++c)
   {
+    this->Pairs[c].resize(2 * n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      const float v = this->Entries[4 * i + c];
+      this->Pairs[c][2 * i] = v;
+      this->Pairs[c][2 * i + 1] = i + 1 < n ? this->Entries[4 * (i + 1) + c] - v : 0.f;
+    }
     this->Channels[c].resize(n + ChannelPadding);
     for (size_t i = 0; i < n + ChannelPadding; ++i)
     {

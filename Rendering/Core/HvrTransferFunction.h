@@ -67,6 +67,9 @@ public:
   /// copies of the last entry (so that a vector load may start at any entry).
   const float* ChannelData(int c) const { return this->Channels[c].data(); }
   static constexpr int ChannelPadding = 64;
+  /// Channel c of entry i and its step to entry i + 1, (v_i, v_i+1 - v_i), as float pairs at
+  /// PairData(c)[2 i ...] (one 64-bit load gives both ends of an interpolation).
+  const float* PairData(int c) const { return this->Pairs[c].data(); }
   float CoordinateOffset() const { return this->LoF; }
   float CoordinateScale() const { return this->ScaleF; }
   int LastEntry() const { return this->Last; }
@@ -84,6 +87,7 @@ private:
   int Last = 1;
   std::vector<float> Entries; // r, g, b, tau per entry
   std::vector<float> Channels[4];
+  std::vector<float> Pairs[4];
   std::vector<float> Tau;
   std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
 };
