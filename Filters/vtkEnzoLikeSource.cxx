@@ -12,7 +12,10 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTypeInt32Array.h"
+#include "vtkTypeInt64Array.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
@@ -384,7 +387,8 @@ void FillPoints(const DensityModel& model,
 // Kuhn split: one tetrahedron per axis permutation (a, b, c), walking from corner (0,0,0)
 // along e_a, then e_b, then e_c to (1,1,1). Odd permutations swap the middle two corners so
 // that every tetrahedron has positive volume.
-void FillTetrahedra(const PieceBlock& block, vtkIdType* offs, vtkIdType* conn)
+template<class Id>
+void FillTetrahedra(const PieceBlock& block, Id* offs, Id* conn)
 {
   static const int perms[6][3] = {
     { 0, 1, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 0, 2, 1 }, { 2, 1, 0 }, { 1, 0, 2 }
@@ -420,12 +424,12 @@ void FillTetrahedra(const PieceBlock& block, vtkIdType* offs, vtkIdType* conn)
             vtkIdType cell = 6 * hex;
             for (int t = 0; t < 6; ++t, ++cell)
             {
-              offs[cell] = 4 * cell;
-              vtkIdType* c = conn + 4 * cell;
-              c[0] = base + tetOffsets[t][0];
-              c[1] = base + tetOffsets[t][1];
-              c[2] = base + tetOffsets[t][2];
-              c[3] = base + tetOffsets[t][3];
+              offs[cell] = static_cast<Id>(4 * cell);
+              Id* c = conn + 4 * cell;
+              c[0] = static_cast<Id>(base + tetOffsets[t][0]);
+              c[1] = static_cast<Id>(base + tetOffsets[t][1]);
+              c[2] = static_cast<Id>(base + tetOffsets[t][2]);
+              c[3] = static_cast<Id>(base + tetOffsets[t][3]);
             }
           }
         }
@@ -587,9 +591,20 @@ int vtkEnzoLikeSource::RequestData(vtkInformation*,
   density->SetName("density");
   density->SetNumberOfComponents(1);
   density->SetNumberOfTuples(numPoints);
-  vtkNew<vtkIdTypeArray> offsets;
+  // 32-bit ids when they fit (half the connectivity's memory: 160 MB at 10M tetrahedra).
+  const bool narrow = 4 * numTets < VTK_INT_MAX && numPoints < VTK_INT_MAX;
+  vtkSmartPointer<vtkDataArray> offsets, connectivity;
+  if (narrow)
+  {
+    offsets = vtkSmartPointer<vtkTypeInt32Array>::New();
+    connectivity = vtkSmartPointer<vtkTypeInt32Array>::New();
+  }
+  else
+  {
+    offsets = vtkSmartPointer<vtkTypeInt64Array>::New();
+    connectivity = vtkSmartPointer<vtkTypeInt64Array>::New();
+  }
   offsets->SetNumberOfTuples(numTets + 1);
-  vtkNew<vtkIdTypeArray> connectivity;
   connectivity->SetNumberOfTuples(4 * numTets);
 
   if (numHexes > 0)
@@ -603,12 +618,32 @@ int vtkEnzoLikeSource::RequestData(vtkInformation*,
       block,
       vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0),
       density->GetPointer(0));
-    FillTetrahedra(block, offsets->GetPointer(0), connectivity->GetPointer(0));
+    if (narrow)
+    {
+      FillTetrahedra(block,
+        vtkTypeInt32Array::FastDownCast(offsets)->GetPointer(0),
+        vtkTypeInt32Array::FastDownCast(connectivity)->GetPointer(0));
+    }
+    else
+    {
+      FillTetrahedra(block,
+        vtkTypeInt64Array::FastDownCast(offsets)->GetPointer(0),
+        vtkTypeInt64Array::FastDownCast(connectivity)->GetPointer(0));
+    }
   }
-  offsets->SetValue(numTets, 4 * numTets);
+  offsets->SetComponent(numTets, 0, static_cast<double>(4 * numTets));
 
   vtkNew<vtkCellArray> cells;
-  cells->SetData(offsets, connectivity);
+  if (narrow)
+  {
+    cells->SetData(
+      vtkTypeInt32Array::FastDownCast(offsets), vtkTypeInt32Array::FastDownCast(connectivity));
+  }
+  else
+  {
+    cells->SetData(
+      vtkTypeInt64Array::FastDownCast(offsets), vtkTypeInt64Array::FastDownCast(connectivity));
+  }
   output->SetPoints(points);
   output->SetCells(VTK_TETRA, cells);
   output->GetPointData()->SetScalars(density);

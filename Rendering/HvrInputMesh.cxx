@@ -1,11 +1,18 @@
 #include "HvrInputMesh.h"
 
+#include "vtkCellArray.h"
 #include "vtkCellTypes.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObject.h"
+#include "vtkPoints.h"
+#include "vtkTypeInt32Array.h"
+#include "vtkTypeInt64Array.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridBase.h"
 
@@ -31,7 +38,7 @@ std::string ArrayName(vtkDataArray* a)
 
 hvr::TetMesh HvrInputMesh::Mesh() const
 {
-  return hvr::MakeTetMesh(this->Points, this->Tets, this->Scalars, this->CellScalars);
+  return this->View;
 }
 
 bool HvrInputMesh::ScalarRange(double range[2]) const
@@ -55,9 +62,17 @@ bool HvrInputMesh::Changed(vtkUnstructuredGridBase* input,
 
 void HvrInputMesh::Clear()
 {
+  this->View = hvr::TetMesh();
+  for (auto& h : this->Held)
+  {
+    h = nullptr;
+  }
   this->Points.clear();
+  this->Points.shrink_to_fit();
   this->Tets.clear();
+  this->Tets.shrink_to_fit();
   this->Scalars.clear();
+  this->Scalars.shrink_to_fit();
   this->HasRange = false;
 }
 
@@ -137,11 +152,7 @@ bool HvrInputMesh::Update(vtkObject* owner,
 
 namespace
 {
-struct SplitCounts
-{
-  int64_t LowDim = 0, Unsupported = 0, BadIds = 0, Malformed = 0;
-  int FirstUnsupported = -1;
-};
+using SplitCounts = HvrInputMesh::SplitCounts;
 
 // The rendered value of every tuple of `scalars`: the value of a one-component array, else
 // the magnitude (in double) or the selected component.
@@ -280,6 +291,23 @@ void HvrInputMesh::Build(vtkObject* owner,
                        << (this->CellScalars ? "cells." : "points."));
     return;
   }
+  SplitCounts counts;
+  if (!this->ReadInPlace(input, scalars, selection))
+  {
+    this->Copy(input, scalars, selection, counts);
+  }
+  this->ComputeRange();
+  WarnAboutSkippedCells(owner, counts);
+  this->Valid = true;
+}
+
+void HvrInputMesh::Copy(vtkUnstructuredGridBase* input,
+  vtkDataArray* scalars,
+  const HvrScalarSelection& selection,
+  SplitCounts& counts)
+{
+  const vtkIdType npts = input->GetNumberOfPoints();
+  const vtkIdType ncells = input->GetNumberOfCells();
   this->Points.resize(3 * static_cast<size_t>(npts));
   for (vtkIdType i = 0; i < npts; ++i)
   {
@@ -296,7 +324,6 @@ void HvrInputMesh::Build(vtkObject* owner,
   }
   hvr::Tetrahedralizer split(
     this->Points.data(), npts, this->CellScalars ? nullptr : this->Scalars.data());
-  SplitCounts counts;
   SplitCells(input,
     this->CellScalars ? cellValues.data() : nullptr,
     split,
@@ -308,26 +335,40 @@ void HvrInputMesh::Build(vtkObject* owner,
   {
     this->Scalars.insert(this->Scalars.end(), split.ExtraScalars.begin(), split.ExtraScalars.end());
   }
+  this->MovePoints();
+  this->View = hvr::MakeTetMesh(this->Points, this->Tets, this->Scalars, this->CellScalars);
+}
+
+void HvrInputMesh::MovePoints()
+{
   // Data -> world coordinates.
   static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
-  if (!std::equal(this->Matrix, this->Matrix + 16, identity))
+  if (std::equal(this->Matrix, this->Matrix + 16, identity))
   {
-    const size_t n = this->Points.size() / 3;
-    for (size_t i = 0; i < n; ++i)
+    return;
+  }
+  const size_t n = this->Points.size() / 3;
+  for (size_t i = 0; i < n; ++i)
+  {
+    double p[4] = { this->Points[3 * i], this->Points[3 * i + 1], this->Points[3 * i + 2], 1.0 };
+    vtkMatrix4x4::MultiplyPoint(this->Matrix, p, p);
+    const double w = p[3] != 0 ? p[3] : 1.0;
+    for (int k = 0; k < 3; ++k)
     {
-      double p[4] = { this->Points[3 * i], this->Points[3 * i + 1], this->Points[3 * i + 2], 1.0 };
-      vtkMatrix4x4::MultiplyPoint(this->Matrix, p, p);
-      const double w = p[3] != 0 ? p[3] : 1.0;
-      for (int k = 0; k < 3; ++k)
-      {
-        this->Points[3 * i + k] = p[k] / w;
-      }
+      this->Points[3 * i + k] = p[k] / w;
     }
   }
+}
+
+void HvrInputMesh::ComputeRange()
+{
   // Finite scalar range for the transfer-function tables.
+  const hvr::TetMesh& m = this->View;
+  const int64_t n = m.CellScalars ? m.NumberOfTets : m.NumberOfPoints;
   double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
-  for (const float v : this->Scalars)
+  for (int64_t i = 0; i < n; ++i)
   {
+    const float v = m.Scalars[i];
     if (std::isfinite(v))
     {
       lo = std::min<double>(lo, v);
@@ -337,6 +378,85 @@ void HvrInputMesh::Build(vtkObject* owner,
   this->HasRange = lo <= hi;
   this->Range[0] = this->HasRange ? lo : 0.0;
   this->Range[1] = this->HasRange ? hi : 1.0;
-  WarnAboutSkippedCells(owner, counts);
-  this->Valid = true;
+}
+
+bool HvrInputMesh::ReadInPlace(vtkUnstructuredGridBase* input,
+  vtkDataArray* scalars,
+  const HvrScalarSelection& selection)
+{
+  vtkUnstructuredGrid* ug = vtkUnstructuredGrid::SafeDownCast(input);
+  if (!ug || !ug->GetCells() || !ug->GetCellTypesArray() || !ug->GetPoints())
+  {
+    return false;
+  }
+  const vtkIdType ncells = ug->GetNumberOfCells();
+  vtkUnsignedCharArray* types = ug->GetCellTypesArray();
+  const unsigned char* t = types->GetPointer(0);
+  if (types->GetNumberOfValues() != ncells ||
+    !std::all_of(t, t + ncells, [](unsigned char c) { return c == VTK_TETRA; }))
+  {
+    return false;
+  }
+  vtkCellArray* cells = ug->GetCells();
+  vtkDataArray* conn = cells->GetConnectivityArray();
+  if (conn->GetNumberOfValues() != 4 * ncells)
+  {
+    return false;
+  }
+  hvr::TetMesh& m = this->View;
+  m = hvr::TetMesh();
+  if (auto* c64 = vtkTypeInt64Array::FastDownCast(conn))
+  {
+    m.Tets = reinterpret_cast<const int64_t*>(c64->GetPointer(0));
+  }
+  else if (auto* c32 = vtkTypeInt32Array::FastDownCast(conn))
+  {
+    m.Tets32 = reinterpret_cast<const int32_t*>(c32->GetPointer(0));
+  }
+  else
+  {
+    return false;
+  }
+  m.NumberOfTets = ncells;
+  this->Held[0] = conn;
+  // Points: in place unless the volume's matrix moves them.
+  vtkDataArray* pts = ug->GetPoints()->GetData();
+  static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  const bool moved = !std::equal(this->Matrix, this->Matrix + 16, identity);
+  m.NumberOfPoints = ug->GetNumberOfPoints();
+  if (!moved && vtkDoubleArray::FastDownCast(pts) && pts->GetNumberOfComponents() == 3)
+  {
+    m.Points = vtkDoubleArray::FastDownCast(pts)->GetPointer(0);
+    this->Held[1] = pts;
+  }
+  else if (!moved && vtkFloatArray::FastDownCast(pts) && pts->GetNumberOfComponents() == 3)
+  {
+    m.PointsF = vtkFloatArray::FastDownCast(pts)->GetPointer(0);
+    this->Held[1] = pts;
+  }
+  else
+  {
+    this->Points.resize(3 * static_cast<size_t>(m.NumberOfPoints));
+    for (vtkIdType i = 0; i < m.NumberOfPoints; ++i)
+    {
+      input->GetPoint(i, &this->Points[3 * i]);
+    }
+    this->MovePoints();
+    m.Points = this->Points.data();
+  }
+  // Scalars: in place if they are already the floats the sampler reads.
+  const vtkIdType tuples = this->CellScalars ? ncells : m.NumberOfPoints;
+  vtkFloatArray* f = vtkFloatArray::FastDownCast(scalars);
+  if (f && f->GetNumberOfComponents() == 1)
+  {
+    m.Scalars = f->GetPointer(0);
+    this->Held[2] = scalars;
+  }
+  else
+  {
+    this->Scalars = SelectedValues(scalars, tuples, selection);
+    m.Scalars = this->Scalars.data();
+  }
+  m.CellScalars = this->CellScalars;
+  return true;
 }

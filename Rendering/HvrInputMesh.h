@@ -1,13 +1,18 @@
-// The mapper's tetrahedral copy of its input (VTK glue): world-space points, tetrahedra (the
+// The mapper's tetrahedral view of its input (VTK glue): world-space points, tetrahedra (the
 // input's hexahedra, voxels, wedges and pyramids split conformingly, HvrTetrahedralize.h) and
 // one float scalar per point or cell (of a vector array: its magnitude or one component),
 // rebuilt only when the input, the scalar array, the component selection or the volume's
-// matrix change.
+// matrix change. When every cell is a tetrahedron, VTK's own arrays are read in place
+// (connectivity of 32- or 64-bit ids, float or double points, a one-component float scalar
+// array): nothing VTK already holds is copied. Only what differs is copied: points moved by
+// the volume's matrix, scalars of another type or selected from a vector array.
 #ifndef HvrInputMesh_h
 #define HvrInputMesh_h
 
 #include "HvrMesh.h"
-#include "vtkType.h" // for vtkMTimeType
+#include "vtkDataArray.h"    // for vtkSmartPointer<vtkDataArray>
+#include "vtkSmartPointer.h" // for vtkSmartPointer
+#include "vtkType.h"         // for vtkMTimeType
 
 #include <vector>
 
@@ -36,6 +41,13 @@ struct HvrScalarSelection
 class HvrInputMesh
 {
 public:
+  /// Cells the copy could not use, by reason (for the warnings).
+  struct SplitCounts
+  {
+    int64_t LowDim = 0, Unsupported = 0, BadIds = 0, Malformed = 0;
+    int FirstUnsupported = -1;
+  };
+
   /// Brings the copy up to date with `input` (may be null: an empty piece), the scalar array
   /// the mapper selected (`cellFlag` 1: cell data; `arrayName` the name it asked for, for the
   /// messages), which value of its tuples to render, and the volume's matrix. Errors and
@@ -67,6 +79,15 @@ private:
     vtkDataArray* scalars,
     const HvrScalarSelection& selection);
   void Clear();
+  bool ReadInPlace(vtkUnstructuredGridBase* input,
+    vtkDataArray* scalars,
+    const HvrScalarSelection& selection);
+  void Copy(vtkUnstructuredGridBase* input,
+    vtkDataArray* scalars,
+    const HvrScalarSelection& selection,
+    SplitCounts& counts);
+  void MovePoints();
+  void ComputeRange();
 
   // What the copy was made from.
   vtkDataSet* Input = nullptr;
@@ -79,6 +100,8 @@ private:
   bool Built = false;
 
   bool Valid = false;
+  hvr::TetMesh View; // the mesh the frame reads: VTK's arrays or the vectors below
+  vtkSmartPointer<vtkDataArray> Held[3]; // VTK's arrays the view reads in place
   std::vector<double> Points;
   std::vector<int64_t> Tets;
   std::vector<float> Scalars;
