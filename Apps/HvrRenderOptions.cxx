@@ -41,7 +41,9 @@ Camera (default --camera zoom-out):
   --parallel-scale S                      orthographic projection with this half height
 Image and sampling:
   --size WxH (default 1024x1024)  --samples S (default 512)  --threads N (default 0 = all)
-  --termination A (early ray termination opacity, default 0.999; 1 = off)
+    --termination A (early ray termination opacity, default 0.999; 1 = off)
+  --integration sampled|exact (default sampled): samples along the rays, or every ray piece
+        through a cell integrated in closed form (then --samples does not change the picture)
   --background r,g,b (default 0,0,0)
 Parallel (under mpiexec -n N; every rank keeps its own piece):
   --mode hybrid|object-order (default hybrid)   --threshold N|auto|inf (default auto)
@@ -88,7 +90,8 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--mode",
   "--threshold",
   "--split",
-  "--exchange" };
+  "--exchange",
+  "--integration" };
 
 [[noreturn]] void Bad(const std::string& message)
 {
@@ -389,6 +392,14 @@ void ParseParallel(const std::map<std::string, std::string>& opt, RenderOptions&
     if (o.Exchange != "mpi" && o.Exchange != "pairwise")
     {
       Bad("--exchange: expected mpi or pairwise, got '" + o.Exchange + "'");
+    }
+  }
+  if (opt.count("--integration"))
+  {
+    o.Integration = opt.at("--integration");
+    if (o.Integration != "sampled" && o.Integration != "exact")
+    {
+      Bad("--integration: expected sampled or exact, got '" + o.Integration + "'");
     }
   }
 }

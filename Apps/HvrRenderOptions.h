@@ -61,7 +61,8 @@ struct RenderOptions
   double Threshold = -1; ///< -1: auto
   bool ThresholdGiven = false;
   hvr::Split SplitMode = hvr::Split::Spatial;
-  std::string Exchange = "mpi"; ///< "mpi" or "pairwise" (the mapper's ExchangeThroughMPI)
+  std::string Exchange = "mpi";        ///< "mpi" or "pairwise" (the mapper's ExchangeThroughMPI)
+  std::string Integration = "sampled"; ///< "sampled" or "exact" (the mapper's IntegrationMode)
 
   // Output.
   std::string Output;

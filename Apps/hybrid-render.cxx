@@ -345,6 +345,8 @@ void BuildMapper(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
     h->SetVectorComponent(std::max(0, mesh.Scalars.Component));
   }
   h->SetExchangeThroughMPI(opt.Exchange == "mpi");
+  h->SetIntegrationMode(opt.Integration == "exact" ? vtkHybridUnstructuredVolumeMapper::EXACT
+                                                   : vtkHybridUnstructuredVolumeMapper::SAMPLED);
 }
 
 void SetUpCamera(const RenderOptions& opt, const LoadedMesh& mesh, vtkCamera* cam)

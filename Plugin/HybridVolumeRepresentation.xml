@@ -118,6 +118,19 @@
           order: every cell is sampled on its own rank (the baseline).
         </Documentation>
       </IntVectorProperty>
+            <IntVectorProperty name="HybridIntegration" command="SetIntegrationMode"
+                         label="Integration" default_values="0" number_of_elements="1">
+        <EnumerationDomain name="enum">
+          <Entry text="Sampled" value="0" />
+          <Entry text="Exact" value="1" />
+        </EnumerationDomain>
+        <Documentation>
+          Sampled: Samples Per Ray samples along every ray (the paper's method; more samples,
+          more accuracy, more time). Exact: every piece of a ray through a cell is integrated
+          in closed form (the transfer function's breakpoints split it), at the same cost
+          whatever the samples per ray: the picture the sampled mode converges to.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="HybridSamplesPerRay" command="SetSamplesPerRay"
                          label="Samples Per Ray" default_values="512" number_of_elements="1">
         <IntRangeDomain name="range" min="1" max="8192" />
@@ -205,7 +218,8 @@
           <Exception name="Visibility" />
         </ShareProperties>
         <ExposedProperties>
-          <PropertyGroup label="Hybrid Volume">
+                    <PropertyGroup label="Hybrid Volume">
+            <Property name="HybridIntegration" />
             <Property name="HybridSamplesPerRay" />
             <Property name="HybridInteractiveSamplesPerRay" />
             <Property name="HybridNumberOfThreads" />

@@ -8,8 +8,10 @@
 #include "vtkRenderer.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 bool HvrCameraFromRenderer(vtkRenderer* ren, int width, int height, hvr::Camera& hc)
 {
@@ -34,9 +36,90 @@ bool HvrCameraFromRenderer(vtkRenderer* ren, int width, int height, hvr::Camera&
   return wc[0] == 0 && wc[1] == 0 && !cam->GetUseOffAxisProjection();
 }
 
+namespace
+{
+// The nodes of a piecewise function that is linear between them (midpoint 0.5, sharpness 0)
+// and clamped beyond them, appended to xs; false otherwise.
+bool LinearNodes(vtkPiecewiseFunction* f, std::vector<double>& xs)
+{
+  if (!f || !f->GetClamping())
+  {
+    return false;
+  }
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    double v[4];
+    f->GetNodeValue(i, v);
+    if (v[2] != 0.5 || v[3] != 0.0)
+    {
+      return false;
+    }
+    xs.push_back(v[0]);
+  }
+  return true;
+}
+
+bool LinearNodes(vtkColorTransferFunction* f, std::vector<double>& xs)
+{
+  if (!f || !f->GetClamping() || f->GetColorSpace() != VTK_CTF_RGB ||
+    f->GetScale() != VTK_CTF_LINEAR)
+  {
+    return false;
+  }
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    double v[6];
+    f->GetNodeValue(i, v);
+    if (v[4] != 0.5 || v[5] != 0.0)
+    {
+      return false;
+    }
+    xs.push_back(v[0]);
+  }
+  return true;
+}
+
+// The exact model from the functions' nodes within the range (and the range's ends), if the
+// functions are piecewise linear in RGB.
+void SetNodeModel(vtkVolumeProperty* prop, const double range[2], hvr::TransferFunction& tf)
+{
+  std::vector<double> xs = { range[0], range[1] };
+  const bool gray = prop->GetColorChannels(0) == 1;
+  const bool linear = LinearNodes(prop->GetScalarOpacity(0), xs) &&
+    (gray ? LinearNodes(prop->GetGrayTransferFunction(0), xs)
+          : LinearNodes(prop->GetRGBTransferFunction(0), xs));
+  if (!linear || !(range[1] > range[0]))
+  {
+    return;
+  }
+  std::sort(xs.begin(), xs.end());
+  std::vector<double> x, rgba;
+  for (const double v : xs)
+  {
+    if (v < range[0] || v > range[1] || (!x.empty() && !(v > x.back())))
+    {
+      continue;
+    }
+    x.push_back(v);
+    double c[3];
+    if (gray)
+    {
+      c[0] = c[1] = c[2] = prop->GetGrayTransferFunction(0)->GetValue(v);
+    }
+    else
+    {
+      prop->GetRGBTransferFunction(0)->GetColor(v, c);
+    }
+    rgba.insert(rgba.end(), { c[0], c[1], c[2], prop->GetScalarOpacity(0)->GetValue(v) });
+  }
+  tf.SetModel(x, rgba);
+}
+} // namespace
+
 void HvrTransferFunctionFromProperty(vtkVolumeProperty* prop,
   const double range[2],
   int n,
+  bool exactModel,
   hvr::TransferFunction& tf)
 {
   std::vector<float> rgb(3 * static_cast<size_t>(n)), opacity(n);
@@ -56,6 +139,10 @@ void HvrTransferFunctionFromProperty(vtkVolumeProperty* prop,
   prop->GetScalarOpacity(0)->GetTable(range[0], range[1], n, opacity.data());
   const double unit = prop->GetScalarOpacityUnitDistance(0);
   tf.Set(range[0], range[1], rgb, opacity, unit > 0 ? unit : 1.0);
+  if (exactModel)
+  {
+    SetNodeModel(prop, range, tf);
+  }
 }
 
 bool HvrDepthLimitFromZBuffer(vtkRenderer* ren,

@@ -17,10 +17,14 @@ class vtkVolumeProperty;
 bool HvrCameraFromRenderer(vtkRenderer* ren, int width, int height, hvr::Camera& camera);
 
 /// The volume property's colour (RGB or gray) and scalar-opacity functions sampled at `size`
-/// scalars over range, with its ScalarOpacityUnitDistance (1 if not positive).
+/// scalars over range, with its ScalarOpacityUnitDistance (1 if not positive). With
+/// `exactModel`, and functions that are piecewise linear in RGB (RGB colour space, every
+/// node's midpoint 0.5 and sharpness 0, clamping on), their own nodes become the model the
+/// exact integration integrates (TransferFunction::SetModel); else the table is the model.
 void HvrTransferFunctionFromProperty(vtkVolumeProperty* property,
   const double range[2],
   int size,
+  bool exactModel,
   hvr::TransferFunction& tf);
 
 /// View depths of the opaque geometry in the renderer's z-buffer over the viewport (x0, y0,

@@ -393,14 +393,19 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
     range[1] = 1;
   }
   s.View.Set(hc, s.Width, s.Height);
-  HvrTransferFunctionFromProperty(
-    vol->GetProperty(), range, this->TransferFunctionTableSize, in.TF);
+  HvrTransferFunctionFromProperty(vol->GetProperty(),
+    range,
+    this->TransferFunctionTableSize,
+    this->IntegrationMode == EXACT,
+    in.TF);
   hvr::FrameOptions& o = s.Options;
   o.Sampling.SamplesPerRay = this->SamplesPerRay;
   o.Sampling.TerminationOpacity = static_cast<float>(
     this->EarlyRayTerminationOpacity >= 1.0 ? 2.0 : this->EarlyRayTerminationOpacity);
   o.Sampling.TileSize = this->TileSize;
   o.Sampling.ChunkDepth = this->ChunkDepth;
+  o.Sampling.Integration =
+    this->IntegrationMode == EXACT ? hvr::Integration::Exact : hvr::Integration::Sampled;
   if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 &&
     HvrDepthLimitFromZBuffer(ren, x0, y0, s.Width, s.Height, zview, in.DepthLimit))
   {
@@ -535,6 +540,7 @@ void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TransferFunctionTableSize: " << this->TransferFunctionTableSize << "\n";
   os << indent << "TileSize: " << this->TileSize << "\n";
   os << indent << "ChunkDepth: " << this->ChunkDepth << "\n";
+  os << indent << "IntegrationMode: " << this->IntegrationMode << "\n";
   os << indent << "Mode: " << this->Mode << "\n";
   os << indent << "Threshold: " << this->Threshold << "\n";
   os << indent << "ImageCollection: " << this->ImageCollection << "\n";

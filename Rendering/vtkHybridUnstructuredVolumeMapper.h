@@ -134,6 +134,29 @@ public:
   vtkGetMacro(TransferFunctionTableSize, int);
   ///@}
 
+  enum IntegrationModeType
+  {
+    SAMPLED = 0,
+    EXACT = 1
+  };
+  ///@{
+  /**
+   * How a ray's colour is computed. SAMPLED (default): SamplesPerRay samples through the
+   * transfer function, composited front to back (the paper's method). EXACT: every piece of
+   * the ray through a cell is integrated in closed form (the scalar is linear along it and the
+   * transfer function piecewise linear in the scalar: split at its breakpoints, each piece
+   * integrated exactly), at a cost per cell piece, whatever SamplesPerRay; the breakpoints are
+   * the colour and opacity functions' own nodes when they are piecewise linear in RGB (RGB
+   * colour space, no midpoint or sharpness), else the TransferFunctionTableSize table's
+   * entries. Same convention as SAMPLED (opacity per ScalarOpacityUnitDistance), which
+   * converges to it as SamplesPerRay grows.
+   */
+  vtkSetClampMacro(IntegrationMode, int, SAMPLED, EXACT);
+  vtkGetMacro(IntegrationMode, int);
+  void SetIntegrationModeToSampled() { this->SetIntegrationMode(SAMPLED); }
+  void SetIntegrationModeToExact() { this->SetIntegrationMode(EXACT); }
+  ///@}
+
   ///@{
   /**
    * Screen tile edge (pixels) and depth chunk (samples) of the sampler's bricks; sample
@@ -327,6 +350,7 @@ protected:
   int TransferFunctionTableSize = 4096;
   int TileSize = 32;
   int ChunkDepth = 128;
+  int IntegrationMode = SAMPLED;
   vtkMultiProcessController* Controller = nullptr;
   int Mode = HYBRID;
   double Threshold = -1;

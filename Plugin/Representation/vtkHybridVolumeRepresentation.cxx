@@ -357,6 +357,16 @@ int vtkHybridVolumeRepresentation::GetMode()
   return this->Mapper->GetMode();
 }
 
+void vtkHybridVolumeRepresentation::SetIntegrationMode(int mode)
+{
+  this->Mapper->SetIntegrationMode(mode);
+}
+
+int vtkHybridVolumeRepresentation::GetIntegrationMode()
+{
+  return this->Mapper->GetIntegrationMode();
+}
+
 void vtkHybridVolumeRepresentation::SetSamplesPerRay(int samples)
 {
   this->StillSamplesPerRay = std::max(1, samples);

@@ -53,6 +53,8 @@ public:
   /** Forwarded to the mapper (see vtkHybridUnstructuredVolumeMapper). */
   void SetMode(int mode);
   int GetMode();
+  void SetIntegrationMode(int mode);
+  int GetIntegrationMode();
   void SetSamplesPerRay(int samples);
   int GetSamplesPerRay();
   void SetNumberOfThreads(int threads);

@@ -4,6 +4,8 @@ set(_hvr_core_sources
   HvrAssess.cxx
   HvrCompositor.cxx
   HvrCostModel.cxx
+  HvrExactIntegral.cxx
+  HvrExactKernel.cxx
   HvrFrame.cxx
   HvrParallel.cxx
   HvrPredicates.cxx
@@ -28,6 +30,15 @@ target_link_libraries(HybridVolumeCore PUBLIC Threads::Threads nlohmann_json::nl
 # SIMD kernels: Google Highway (Debian libhwy-dev), compiled for several instruction sets and
 # dispatched at run time, so the default build runs on any x86-64 (and builds on aarch64).
 target_link_libraries(HybridVolumeCore PRIVATE hwy::hwy)
+# oneTBB (Debian libtbb-dev) behind the ParallelFor seam, measured against vtkSMPTools'
+# STDThread backend (docs/BENCHMARK-SPEED.md); optional.
+find_package(TBB QUIET)
+if (TARGET TBB::tbb)
+  target_link_libraries(HybridVolumeCore PRIVATE TBB::tbb)
+  target_compile_definitions(HybridVolumeCore PRIVATE HVR_USE_TBB=1)
+else ()
+  target_compile_definitions(HybridVolumeCore PRIVATE HVR_USE_TBB=0)
+endif ()
 # The exactness arguments (predicate error bounds, bit-identical sample positions on every
 # process) assume plain IEEE double arithmetic: no fused multiply-add contraction.
 target_compile_options(HybridVolumeCore PRIVATE -ffp-contract=off)

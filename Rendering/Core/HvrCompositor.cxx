@@ -7,22 +7,22 @@ namespace hvr
 {
 int64_t CompositePixel(Partial* begin, Partial* end, float acc[4])
 {
-  if (!std::is_sorted(
-        begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; }))
+  auto byStart = [](const Partial& a, const Partial& b) { return a.ZStart < b.ZStart; };
+  if (!std::is_sorted(begin, end, byStart))
   {
-    std::sort(begin, end, [](const Partial& a, const Partial& b) { return a.First < b.First; });
+    std::sort(begin, end, byStart);
   }
   int64_t overlaps = 0;
-  int32_t last = -1;
+  float last = 0;
   bool any = false;
   for (Partial* p = begin; p != end; ++p)
   {
-    if (any && p->First <= last)
+    if (any && p->ZStart < last - PartialDepthTolerance)
     {
       ++overlaps;
     }
     CompositeBehind(acc, *p);
-    last = std::max(last, p->Last);
+    last = std::max(last, p->ZEnd);
     any = true;
   }
   return overlaps;

@@ -25,8 +25,9 @@ void CompositePartials(PartialImage& in,
   std::vector<float>& rgba,
   CompositeStats& stats);
 
-/// Sorts a pixel's partials by First and composites them into acc (front to back).
-/// Returns the number of overlapping runs found.
+/// Sorts a pixel's partials by ZStart and composites them into acc (front to back).
+/// Returns the number of partials that overlap one in front of them by more than
+/// PartialDepthTolerance.
 int64_t CompositePixel(Partial* begin, Partial* end, float acc[4]);
 } // namespace hvr
 

@@ -201,6 +201,7 @@ void Frame::AssessCells()
     static_cast<double>(o.Mode),
     o.Threshold < 0 ? -1.0 : o.Threshold,
     static_cast<double>(o.Sampling.SamplesPerRay),
+    static_cast<double>(o.Sampling.Integration),
     static_cast<double>(TileEdge(o.Sampling.TileSize)),
     static_cast<double>(o.CollectRank) };
   constexpr int n = sizeof(shape) / sizeof(shape[0]);
@@ -492,6 +493,7 @@ void Frame::SampleLargeCells()
   }
   SampleStats& s = this->Row.Sampling;
   s.Samples += ss.Samples;
+  s.Pieces += ss.Pieces;
   s.Segments += ss.Segments;
   s.Partials += ss.Partials;
   s.ExactTests += ss.ExactTests;
@@ -540,8 +542,7 @@ void Frame::ExchangePartials()
   for (int s = 0; s < static_cast<int>(this->Inbox.size()); ++s)
   {
     const size_t before = mine.size();
-    if (!UnpackPartials(
-          this->Inbox[s].data(), this->Inbox[s].size(), npix, this->Assess.Depth.Count, mine, err))
+    if (!UnpackPartials(this->Inbox[s].data(), this->Inbox[s].size(), npix, mine, err))
     {
       this->Fail("partials from rank " + std::to_string(s) + ": " + err);
       continue;
@@ -700,6 +701,7 @@ void Frame::GatherStatistics()
   FrameStatistics& st = this->Out->Stats;
   st.Rank = this->Rank;
   st.Mode = this->Options.Mode;
+  st.Integration = this->Options.Sampling.Integration;
   st.Threshold = this->Classify.Threshold;
   st.Depth = this->Assess.Depth;
   st.Width = this->W;

@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <memory>
 #include <thread>
 #include <vector>
+
+#if HVR_USE_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
 
 namespace hvr
 {
@@ -55,5 +62,33 @@ ParallelFor ThreadFor(int threads)
       t.join();
     }
   };
+}
+
+bool HasTBB()
+{
+  return HVR_USE_TBB != 0;
+}
+
+ParallelFor TBBFor(int threads)
+{
+#if HVR_USE_TBB
+  auto arena =
+    std::make_shared<tbb::task_arena>(threads > 0 ? threads : tbb::task_arena::automatic);
+  return [arena](int64_t n, int64_t grain, const RangeFunction& f)
+  {
+    if (n <= 0)
+    {
+      return;
+    }
+    arena->execute(
+      [&]()
+      {
+        tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, std::max<int64_t>(1, grain)),
+          [&](const tbb::blocked_range<int64_t>& r) { f(r.begin(), r.end()); });
+      });
+  };
+#else
+  return ThreadFor(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+#endif
 }
 } // namespace hvr

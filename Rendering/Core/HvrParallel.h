@@ -16,6 +16,11 @@ using ParallelFor = std::function<void(int64_t n, int64_t grain, const RangeFunc
 ParallelFor SequentialFor();
 /// Dynamic scheduling over `threads` std::threads (threads <= 1: sequential).
 ParallelFor ThreadFor(int threads);
+
+/// oneTBB's parallel_for in an arena of `threads` threads (0: all), when the core was built
+/// with TBB (HasTBB()); otherwise ThreadFor(threads).
+ParallelFor TBBFor(int threads);
+bool HasTBB();
 } // namespace hvr
 
 #endif

@@ -79,4 +79,94 @@ void RasterizeCellReference(const View& view,
   }
 }
 
+void RasterizeCellExact(const View& view,
+  const DepthSampling& ds,
+  const TetSetup& t,
+  const RasterCell& cell,
+  const RasterTile& tile,
+  const float* lastDepth,
+  std::vector<ExactSegment>& out)
+{
+  const bool ortho = view.Parallel();
+  detail::AffineBound face[4];
+  for (int f = 0; f < 4; ++f)
+  {
+    face[f] =
+      ortho ? detail::ParallelBound(t.N[f], t.D[f]) : detail::PerspectiveBound(t.N[f], t.D[f]);
+  }
+  const double zBegin = ds.Begin, zEnd = ds.Begin + ds.Step * ds.Count;
+  for (int py = cell.Y0; py <= cell.Y1; ++py)
+  {
+    const double b = tile.RayB[py];
+    for (int px = cell.X0; px <= cell.X1; ++px)
+    {
+      const uint32_t local = static_cast<uint32_t>((py - tile.Y0) * tile.W + (px - tile.X0));
+      if (tile.LastSample[local] < 0)
+      {
+        continue; // the ray is done
+      }
+      const double a = tile.RayA[px];
+      // Bounds on u = 1/z (perspective) or z (parallel) from the four faces.
+      double lo = ortho ? -detail::Inf : 0.0, hi = detail::Inf;
+      bool meets = true;
+      for (int f = 0; f < 4 && meets; ++f)
+      {
+        const double v = face[f].Ca * a + face[f].Cb * b + face[f].C1;
+        if (face[f].Kind > 0)
+        {
+          hi = std::min(hi, v);
+        }
+        else if (face[f].Kind < 0)
+        {
+          lo = std::max(lo, v);
+        }
+        else
+        {
+          meets = v > 0;
+        }
+      }
+      if (!meets || !(lo < hi))
+      {
+        continue;
+      }
+      double zIn = ortho ? lo : 1.0 / hi;
+      double zOut = ortho ? hi : (lo > 0 ? 1.0 / lo : detail::Inf);
+      zIn = std::max(zIn, zBegin);
+      zOut = std::min(zOut, zEnd);
+      if (lastDepth)
+      {
+        zOut = std::min<double>(zOut, lastDepth[local]);
+      }
+      if (!(zIn < zOut))
+      {
+        continue;
+      }
+      double s0, slope;
+      if (t.Constant)
+      {
+        s0 = t.Value;
+        slope = 0;
+      }
+      else if (ortho)
+      {
+        s0 = t.SC + t.G[0] * a + t.G[1] * b + t.G[2] * zIn;
+        slope = t.G[2];
+      }
+      else
+      {
+        const double g = t.G[0] * a + t.G[1] * b + t.G[2];
+        s0 = t.SC + g * zIn;
+        slope = g;
+      }
+      const int64_t k = static_cast<int64_t>(std::floor((zIn - zBegin) / ds.Step));
+      ExactSegment& e = out.emplace_back();
+      e.Pixel = local;
+      e.First = static_cast<int32_t>(std::min<int64_t>(std::max<int64_t>(k, 0), ds.Count - 1));
+      e.ZIn = static_cast<float>(zIn);
+      e.ZOut = static_cast<float>(zOut);
+      e.Value = static_cast<float>(s0);
+      e.Slope = static_cast<float>(slope);
+    }
+  }
+}
 } // namespace hvr

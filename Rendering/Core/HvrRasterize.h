@@ -14,6 +14,8 @@
 // per-face derivation (four divisions per pixel), and RasterizeCell, which evaluates the face
 // bounds as affine functions of the pixel (in 1/z for perspective, in z for parallel
 // projection: the divisions move to the cell's set-up) and is the one the sampler runs.
+// In exact integration mode (RasterizeCellExact) a segment is instead the ray's interval of
+// depth inside the cell, not a run of samples.
 #ifndef HvrRasterize_h
 #define HvrRasterize_h
 
@@ -31,6 +33,18 @@ struct Segment
   int32_t First, Last; ///< samples
   float Value;         ///< scalar at sample First
   float Slope;         ///< scalar change per sample
+};
+
+/// A ray's piece through a cell for the exact integration: the view depths where the ray
+/// enters and leaves it (clipped to the frame's depth range and the ray's last depth), the
+/// scalar at the entry and its change per unit of view depth. First is the sample slab the
+/// entry lies in (the order and the chunk of the segment, as for sampled segments).
+struct ExactSegment
+{
+  uint32_t Pixel; ///< index in the tile
+  int32_t First;  ///< DepthSampling slab of ZIn
+  float ZIn, ZOut;
+  float Value, Slope;
 };
 
 /// Entries past their end that LastSample and RayA must have (a vector load may start at the
@@ -74,6 +88,19 @@ void RasterizeCell(const View& view,
   const RasterTile& tile,
   std::vector<Segment>& out,
   int64_t& exactTests);
+
+/// Appends the cell's pieces of ray for the exact integration: every pixel of the cell's
+/// bounds whose ray meets the cell's interior over a positive length, from the faces' plane
+/// functions (no margin: where a piece starts and ends to within rounding does not matter to
+/// an integral, unlike which cell a sample belongs to). `lastDepth` (tile pixels, optional)
+/// is the view depth beyond which a ray takes nothing (opaque geometry).
+void RasterizeCellExact(const View& view,
+  const DepthSampling& depth,
+  const TetSetup& t,
+  const RasterCell& cell,
+  const RasterTile& tile,
+  const float* lastDepth,
+  std::vector<ExactSegment>& out);
 } // namespace hvr
 
 #endif

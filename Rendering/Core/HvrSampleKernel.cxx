@@ -2,6 +2,7 @@
 // sets (Highway's foreach_target re-includes this file once per target), chosen at run time.
 #include "HvrSampleKernel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -21,11 +22,11 @@ namespace
 // Opens a partial at `first` unless the ray's open partial ends just before it.
 inline void ContinueOrOpen(RayState& ray, int32_t first, std::vector<Partial>& closed)
 {
-  if (!(ray.HasOpen && first == ray.Open.Last + 1))
+  if (!(ray.HasOpen && first == ray.Last + 1))
   {
     CloseRay(ray, closed);
     ray.Open = Partial();
-    ray.Open.First = first;
+    ray.First = first;
     ray.OpenT = 1.f;
     ray.HasOpen = true;
   }
@@ -248,7 +249,7 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
     while (p < np && !ray.Done)
     {
       const Segment& s0 = segs[pieces[p].Segment];
-      if (pieces[p].From == 0 && !(ray.HasOpen && s0.First == ray.Open.Last + 1))
+      if (pieces[p].From == 0 && !(ray.HasOpen && s0.First == ray.Last + 1))
       {
         ContinueOrOpen(ray, s0.First, closed);
       }
@@ -301,7 +302,7 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
       {
         ++k;
       }
-      ray.Open.Last = segs[pieces[k].Segment].First + pieces[k].From + (last - pieces[k].At);
+      ray.Last = segs[pieces[k].Segment].First + pieces[k].From + (last - pieces[k].At);
       taken += last - a + 1;
       p = q;
     }
@@ -344,6 +345,20 @@ void CloseRay(RayState& ray, std::vector<Partial>& closed)
   {
     if (ray.Open.A > 0.f)
     {
+      if (ray.Exact)
+      {
+        auto t = [&](float z) {
+          return static_cast<float>(
+            std::min(std::max((z - ray.DepthBegin) * ray.DepthScale, 0.0), 1.0));
+        };
+        ray.Open.ZStart = t(ray.ZFirst);
+        ray.Open.ZEnd = t(ray.ZLast);
+      }
+      else
+      {
+        ray.Open.ZStart = static_cast<float>(static_cast<double>(ray.First) / ray.Samples);
+        ray.Open.ZEnd = static_cast<float>(static_cast<double>(ray.Last + 1) / ray.Samples);
+      }
       closed.push_back(ray.Open);
       ray.Front += (1.f - ray.Front) * ray.Open.A;
     }
@@ -371,7 +386,7 @@ int64_t SampleRayReference(const TransferFunction& tf,
       tf.Lookup(sv, r, g, b, tau);
       const float alpha = 1.f - std::exp(-tau * ray.Length);
       AddSample(p, r, g, b, alpha);
-      p.Last = k;
+      ray.Last = k;
       ++taken;
       if (ray.Front + (1.f - ray.Front) * p.A >= stop)
       {

@@ -28,10 +28,17 @@ namespace hvr
 /// One ray's compositing state between calls.
 struct RayState
 {
-  Partial Open;     ///< the open partial, if HasOpen
-  float OpenT = 1;  ///< its transmittance (1 - Open.A)
-  float Front = 0;  ///< opacity of the ray's closed partials
-  float Length = 0; ///< world length per sample
+  Partial Open;                 ///< the open partial's colour and opacity, if HasOpen
+  int32_t First = 0, Last = -1; ///< its samples
+  float OpenT = 1;              ///< its transmittance (1 - Open.A)
+  float Front = 0;              ///< opacity of the ray's closed partials
+  float Length = 0;             ///< world length per sample
+  int32_t Samples = 1; ///< samples per ray: a closed partial covers [First / S, (Last + 1) / S]
+  /// Exact mode: the open partial's view depths, and how view depth becomes normalized
+  /// depth ((z - DepthBegin) DepthScale).
+  bool Exact = false;
+  float ZFirst = 0, ZLast = 0;
+  double DepthBegin = 0, DepthScale = 1;
   bool HasOpen = false;
   bool Done = false; ///< opaque: takes no more samples
 };
@@ -54,8 +61,8 @@ int64_t SampleRay(const TransferFunction& tf,
   RayState& ray,
   std::vector<Partial>& closed);
 
-/// Closes the ray's open partial: appended to `closed` if it has any opacity, and then part
-/// of the ray's opacity in front.
+/// Closes the ray's open partial: appended to `closed` (with its depth interval) if it has
+/// any opacity, and then part of the ray's opacity in front.
 void CloseRay(RayState& ray, std::vector<Partial>& closed);
 
 /// The instruction set SampleRay runs on (e.g. "AVX3", "AVX2", "SSE4").

@@ -3,6 +3,7 @@
 // HvrRasterize.cxx, the per-segment sample kernel in HvrSampleKernel.cxx.
 #include "HvrSampler.h"
 
+#include "HvrExactKernel.h"
 #include "HvrGroup.h"
 #include "HvrRasterize.h"
 #include "HvrSampleKernel.h"
@@ -11,8 +12,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <mutex>
+#include <type_traits>
 
 namespace hvr
 {
@@ -40,13 +43,16 @@ struct TilePartial
   Partial P;
 };
 
-// One thread's storage for a tile at a time, kept from frame to frame.
+// One thread's storage for a tile at a time, kept from frame to frame; Seg is the segment of
+// the integration mode (Segment: sampled, ExactSegment: exact).
+template<class Seg>
 struct Scratch
 {
-  std::vector<Segment> Batch, Pending, Sorted;
+  std::vector<Seg> Batch, Pending, Sorted;
   std::vector<int64_t> Offsets, Cursor;
   std::vector<RayState> Pixels;
   std::vector<int32_t> LastSample;
+  std::vector<float> LastDepth; // exact mode: the view depth beyond which a ray takes nothing
   std::vector<Partial> Closed;
   std::vector<uint32_t> Order;
   std::vector<int32_t> Waiting; // per pixel: how many of its segments came from Pending
@@ -54,8 +60,8 @@ struct Scratch
   int64_t Bytes() const
   {
     return static_cast<int64_t>(
-      (this->Batch.capacity() + this->Pending.capacity() + this->Sorted.capacity()) *
-        sizeof(Segment) +
+      (this->Batch.capacity() + this->Pending.capacity() + this->Sorted.capacity()) * sizeof(Seg) +
+      this->LastDepth.capacity() * sizeof(float) +
       (this->Offsets.capacity() + this->Cursor.capacity()) * sizeof(int64_t) +
       this->Pixels.capacity() * sizeof(RayState) + this->Closed.capacity() * sizeof(Partial) +
       this->LastSample.capacity() * sizeof(int32_t) +
@@ -63,31 +69,44 @@ struct Scratch
   }
 };
 
+template<class Seg>
 class ScratchPool
 {
 public:
-  Scratch* Get()
+  Scratch<Seg>* Get()
   {
     std::lock_guard<std::mutex> lock(this->Mutex);
     if (this->Free.empty())
     {
-      this->All.emplace_back(new Scratch);
+      this->All.emplace_back(new Scratch<Seg>);
       return this->All.back().get();
     }
-    Scratch* s = this->Free.back();
+    Scratch<Seg>* s = this->Free.back();
     this->Free.pop_back();
     return s;
   }
-  void Put(Scratch* s)
+  void Put(Scratch<Seg>* s)
   {
     std::lock_guard<std::mutex> lock(this->Mutex);
     this->Free.push_back(s);
   }
-  std::vector<std::unique_ptr<Scratch>> All;
+  std::vector<std::unique_ptr<Scratch<Seg>>> All;
 
 private:
   std::mutex Mutex;
-  std::vector<Scratch*> Free;
+  std::vector<Scratch<Seg>*> Free;
+};
+
+// The two integration modes of the tile loop.
+struct SampledMode
+{
+  using Seg = Segment;
+  static bool Before(const Segment& x, const Segment& y) { return x.First < y.First; }
+};
+struct ExactMode
+{
+  using Seg = ExactSegment;
+  static bool Before(const ExactSegment& x, const ExactSegment& y) { return x.ZIn < y.ZIn; }
 };
 
 } // namespace
@@ -121,7 +140,10 @@ struct Sampler::Buffers
   size_t TouchedSize = 0;
   std::vector<int64_t> Cursor;
   std::vector<double> RayA, RayB; // View::RayA of every column, RayB of every row
-  ScratchPool Pool;
+  ScratchPool<Segment> SampledPool;
+  ScratchPool<ExactSegment> ExactPool;
+  template<class Mode>
+  ScratchPool<typename Mode::Seg>& Pool();
 };
 
 Sampler::Sampler()
@@ -132,6 +154,17 @@ Sampler::Sampler()
 Sampler::~Sampler()
 {
   delete this->Kept;
+}
+
+template<>
+ScratchPool<Segment>& Sampler::Buffers::Pool<SampledMode>()
+{
+  return this->SampledPool;
+}
+template<>
+ScratchPool<ExactSegment>& Sampler::Buffers::Pool<ExactMode>()
+{
+  return this->ExactPool;
 }
 
 int64_t Sampler::RetainedBytes() const
@@ -145,7 +178,11 @@ int64_t Sampler::RetainedBytes() const
   {
     bytes += static_cast<int64_t>(t.capacity() * sizeof(TilePartial));
   }
-  for (const auto& s : k.Pool.All)
+  for (const auto& s : k.SampledPool.All)
+  {
+    bytes += s->Bytes();
+  }
+  for (const auto& s : k.ExactPool.All)
   {
     bytes += s->Bytes();
   }
@@ -155,13 +192,19 @@ int64_t Sampler::RetainedBytes() const
 namespace
 {
 // Sets up the tile's pixels; returns the number of pixels with nothing to sample.
-int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch& s)
+template<class Mode>
+int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch<typename Mode::Seg>& s)
 {
+  constexpr bool exact = std::is_same<Mode, ExactMode>::value;
   const View& view = *job.V;
   const DepthSampling& depth = *job.Depth;
   const int npix = tile.W * tile.H;
   s.Pixels.resize(npix);
   s.LastSample.assign(npix + RasterPadding, -1);
+  if (exact)
+  {
+    s.LastDepth.assign(npix, std::numeric_limits<float>::infinity());
+  }
   int done = 0;
   for (int j = 0; j < tile.H; ++j)
   {
@@ -171,12 +214,22 @@ int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch& s)
       RayState& ps = s.Pixels[l];
       const int px = tile.X0 + i, py = tile.Y0 + j;
       ps = RayState();
-      ps.Length = static_cast<float>(view.LengthPerDepth(px, py) * depth.Step);
+      ps.Samples = depth.Count;
+      ps.Length = static_cast<float>(view.LengthPerDepth(px, py) * (exact ? 1.0 : depth.Step));
+      ps.Exact = exact;
+      ps.DepthBegin = depth.Begin;
+      ps.DepthScale = 1.0 / (depth.Step * depth.Count);
       int32_t last = depth.Count - 1;
       if (job.Options->DepthLimit)
       {
         const float lim = job.Options->DepthLimit[static_cast<size_t>(py) * view.Width() + px];
-        last = static_cast<int32_t>(depth.LastAtOrBefore(lim));
+        if (exact)
+        {
+          s.LastDepth[l] = lim;
+        }
+        // Exact: no depth of the frame before the limit, i.e. no sample slab starting before it.
+        last = static_cast<int32_t>(
+          exact ? depth.LastAtOrBefore(lim + 0.5 * depth.Step) : depth.LastAtOrBefore(lim));
         if (last < 0)
         {
           ps.Done = true;
@@ -192,12 +245,13 @@ int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch& s)
 // Rasterizes the cells of one bin (tile, chunk) into s.Batch, nearest first: a pixel's
 // segments then come nearly in depth order, and ordering them is nearly free (measured at
 // zoom-in on the 1M-cell scene: the per-pixel insertion sort took 14% of a frame unsorted).
+template<class Mode>
 void RasterizeBin(const Sampler::Job& job,
   const RasterTile& tile,
   const uint32_t* bin,
   int64_t n,
   std::atomic<uint8_t>* touched,
-  Scratch& s)
+  Scratch<typename Mode::Seg>& s)
 {
   const std::vector<VisibleCell>& all = *job.Cells;
   s.Order.assign(bin, bin + n);
@@ -221,7 +275,14 @@ void RasterizeBin(const Sampler::Job& job,
     rc.K0 = job.Depth->FirstAtOrAfter(r.ZMin);
     rc.K1 = job.Depth->LastAtOrBefore(r.ZMax);
     const size_t before = s.Batch.size();
-    RasterizeCell(*job.V, *job.Depth, setup, rc, tile, s.Batch, s.Stats.ExactTests);
+    if constexpr (std::is_same<Mode, ExactMode>::value)
+    {
+      RasterizeCellExact(*job.V, *job.Depth, setup, rc, tile, s.LastDepth.data(), s.Batch);
+    }
+    else
+    {
+      RasterizeCell(*job.V, *job.Depth, setup, rc, tile, s.Batch, s.Stats.ExactTests);
+    }
     if (s.Batch.size() > before)
     {
       touched[cells[e]].store(1, std::memory_order_relaxed);
@@ -230,10 +291,11 @@ void RasterizeBin(const Sampler::Job& job,
 }
 
 // Closes the open partial of pixel `local` and moves its closed partials to `out`.
-inline void ClosePixel(const RasterTile& tile,
+template<class Seg>
+void ClosePixel(const RasterTile& tile,
   int width,
   uint32_t local,
-  Scratch& s,
+  Scratch<Seg>& s,
   std::vector<TilePartial>& out,
   bool close)
 {
@@ -252,22 +314,24 @@ inline void ClosePixel(const RasterTile& tile,
 
 // Samples the segments of s.Pending and s.Batch that start at or before sample `until`, in
 // depth order per pixel; the others stay in s.Pending. Returns the pixels that became opaque.
+template<class Mode>
 int CompositeUntil(const Sampler::Job& job,
   const RasterTile& tile,
   int64_t until,
-  Scratch& s,
+  Scratch<typename Mode::Seg>& s,
   std::vector<TilePartial>& out)
 {
+  using Seg = typename Mode::Seg;
   const int npix = tile.W * tile.H;
-  GroupBy<Segment>(
+  GroupBy<Seg>(
     npix,
     [&](const auto& add)
     {
-      for (const Segment& g : s.Pending)
+      for (const Seg& g : s.Pending)
       {
         add(g.Pixel, g);
       }
-      for (const Segment& g : s.Batch)
+      for (const Seg& g : s.Batch)
       {
         add(g.Pixel, g);
       }
@@ -276,7 +340,7 @@ int CompositeUntil(const Sampler::Job& job,
     s.Sorted,
     s.Cursor);
   s.Waiting.assign(npix, 0);
-  for (const Segment& g : s.Pending)
+  for (const Seg& g : s.Pending)
   {
     ++s.Waiting[g.Pixel];
   }
@@ -285,7 +349,7 @@ int CompositeUntil(const Sampler::Job& job,
   const float stop = job.Options->TerminationOpacity;
   for (int p = 0; p < npix; ++p)
   {
-    Segment* list = s.Sorted.data() + s.Offsets[p];
+    Seg* list = s.Sorted.data() + s.Offsets[p];
     const int32_t n = static_cast<int32_t>(s.Offsets[p + 1] - s.Offsets[p]);
     RayState& ray = s.Pixels[p];
     if (n == 0 || ray.Done)
@@ -295,7 +359,7 @@ int CompositeUntil(const Sampler::Job& job,
     // The waiting segments come first and are sorted already; sort the new ones (nearly
     // in order: their cells were rasterized nearest first) and merge the two runs.
     const int32_t waiting = s.Waiting[p];
-    auto byFirst = [](const Segment& x, const Segment& y) { return x.First < y.First; };
+    auto byFirst = [](const Seg& x, const Seg& y) { return Mode::Before(x, y); };
     if (n - waiting > 16)
     {
       std::sort(list + waiting, list + n, byFirst);
@@ -304,9 +368,9 @@ int CompositeUntil(const Sampler::Job& job,
     {
       for (int32_t i = waiting + 1; i < n; ++i)
       {
-        const Segment g = list[i];
+        const Seg g = list[i];
         int32_t j = i - 1;
-        while (j >= waiting && list[j].First > g.First)
+        while (j >= waiting && Mode::Before(g, list[j]))
         {
           list[j + 1] = list[j];
           --j;
@@ -314,7 +378,7 @@ int CompositeUntil(const Sampler::Job& job,
         list[j + 1] = g;
       }
     }
-    if (waiting > 0 && waiting < n && list[waiting].First < list[waiting - 1].First)
+    if (waiting > 0 && waiting < n && Mode::Before(list[waiting], list[waiting - 1]))
     {
       std::inplace_merge(list, list + waiting, list + n, byFirst);
     }
@@ -323,7 +387,14 @@ int CompositeUntil(const Sampler::Job& job,
     {
       ++ready;
     }
-    s.Stats.Samples += SampleRay(*job.TF, list, ready, stop, ray, s.Closed);
+    if constexpr (std::is_same<Mode, ExactMode>::value)
+    {
+      s.Stats.Pieces += IntegrateRay(*job.TF, list, ready, stop, ray, s.Closed);
+    }
+    else
+    {
+      s.Stats.Samples += SampleRay(*job.TF, list, ready, stop, ray, s.Closed);
+    }
     if (!s.Closed.empty())
     {
       ClosePixel(tile, job.V->Width(), static_cast<uint32_t>(p), s, out, false);
@@ -343,11 +414,12 @@ int CompositeUntil(const Sampler::Job& job,
 }
 
 // Samples one tile: its chunks front to back, each chunk's cells rasterized once.
+template<class Mode>
 void SampleTile(const Sampler::Job& job,
   int64_t tileIndex,
   const Sampler::Buffers& bins,
   std::atomic<uint8_t>* touched,
-  Scratch& s,
+  Scratch<typename Mode::Seg>& s,
   std::vector<TilePartial>& out)
 {
   const int tx = static_cast<int>(tileIndex % job.TilesX);
@@ -358,7 +430,7 @@ void SampleTile(const Sampler::Job& job,
   tile.W = std::min(job.T, job.Region.X1 - tile.X0);
   tile.H = std::min(job.T, job.Region.Y1 - tile.Y0);
   const int npix = tile.W * tile.H;
-  int done = BeginTile(job, tile, s);
+  int done = BeginTile<Mode>(job, tile, s);
   tile.LastSample = s.LastSample.data();
   tile.RayA = bins.RayA.data();
   tile.RayB = bins.RayB.data();
@@ -369,14 +441,14 @@ void SampleTile(const Sampler::Job& job,
   {
     const int64_t b = bins.BinOffsets[first + c], e = bins.BinOffsets[first + c + 1];
     s.Batch.clear();
-    RasterizeBin(job, tile, bins.BinCells.data() + b, e - b, touched, s);
+    RasterizeBin<Mode>(job, tile, bins.BinCells.data() + b, e - b, touched, s);
     s.Stats.Segments += static_cast<int64_t>(s.Batch.size());
     if (s.Batch.empty() && s.Pending.empty())
     {
       continue;
     }
     const int64_t until = std::min(S - 1, (c + 1) * job.K - 1);
-    done += CompositeUntil(job, tile, until, s, out);
+    done += CompositeUntil<Mode>(job, tile, until, s, out);
   }
   for (int p = 0; p < npix; ++p)
   {
@@ -518,14 +590,34 @@ void Sampler::SampleTiles(const Job& job, SampleStats& stats)
         touched[i].store(0, std::memory_order_relaxed);
       }
     });
-  for (const auto& s : k.Pool.All)
+  if (job.Options->Integration == Integration::Exact)
+  {
+    this->SampleTilesIn<ExactMode>(job, touched, stats);
+  }
+  else
+  {
+    this->SampleTilesIn<SampledMode>(job, touched, stats);
+  }
+  for (int64_t i = 0; i < nrec; ++i)
+  {
+    stats.CellsSampled += touched[i].load(std::memory_order_relaxed);
+  }
+}
+
+template<class Mode>
+void Sampler::SampleTilesIn(const Job& job, std::atomic<uint8_t>* touched, SampleStats& stats)
+{
+  Buffers& k = *this->Kept;
+  auto& pool = k.template Pool<Mode>();
+  for (const auto& s : pool.All)
   {
     s->Stats = SampleStats();
   }
+  const int64_t ntiles = job.Tiles();
   const std::vector<uint8_t>* tileMask = job.Options->TileMask;
   auto sampleRange = [&](int64_t tb, int64_t te)
   {
-    Scratch* scratch = k.Pool.Get();
+    auto* scratch = pool.Get();
     for (int64_t tile = tb; tile < te; ++tile)
     {
       const int64_t firstBin = tile * job.Chunks;
@@ -540,9 +632,9 @@ void Sampler::SampleTiles(const Job& job, SampleStats& stats)
       {
         continue;
       }
-      SampleTile(job, tile, k, touched, *scratch, k.TileOut[tile]);
+      SampleTile<Mode>(job, tile, k, touched, *scratch, k.TileOut[tile]);
     }
-    k.Pool.Put(scratch);
+    pool.Put(scratch);
   };
   const std::function<bool(double)>* progress = job.Options->Progress;
   const int64_t waves = progress ? std::min<int64_t>(ProgressWaves, ntiles) : 1;
@@ -556,17 +648,14 @@ void Sampler::SampleTiles(const Job& job, SampleStats& stats)
       break;
     }
   }
-  for (const auto& s : k.Pool.All)
+  for (const auto& s : pool.All)
   {
     stats.Samples += s->Stats.Samples;
+    stats.Pieces += s->Stats.Pieces;
     stats.Segments += s->Stats.Segments;
     stats.ExactTests += s->Stats.ExactTests;
     stats.TerminatedRays += s->Stats.TerminatedRays;
     stats.PeakSampleBytes += s->Bytes();
-  }
-  for (int64_t i = 0; i < nrec; ++i)
-  {
-    stats.CellsSampled += touched[i].load(std::memory_order_relaxed);
   }
 }
 

@@ -33,6 +33,7 @@
 #include "HvrTransferFunction.h"
 #include "HvrView.h"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -47,8 +48,17 @@ struct Rect
   bool Empty() const { return X1 <= X0 || Y1 <= Y0; }
 };
 
+/// How a ray's colour is computed: from samples (the paper's method) or by integrating every
+/// ray piece through a cell exactly (HvrExactKernel.h).
+enum class Integration
+{
+  Sampled,
+  Exact
+};
+
 struct SamplerOptions
 {
+  hvr::Integration Integration = Integration::Sampled;
   int SamplesPerRay = 512;
   /// A ray stops once its opacity reaches this value (>= 1 disables early termination).
   float TerminationOpacity = 0.999f;
@@ -84,6 +94,7 @@ struct SampleStats
 {
   int64_t CellsSampled = 0;    ///< visible cells that covered at least one sample
   int64_t Samples = 0;         ///< samples evaluated through the transfer function
+  int64_t Pieces = 0;          ///< exact mode: ray pieces integrated in closed form
   int64_t Segments = 0;        ///< (pixel, cell) runs
   int64_t Partials = 0;        ///< partial composites produced
   int64_t ExactTests = 0;      ///< samples decided by the exact predicates
@@ -172,6 +183,8 @@ public:
 private:
   void BinCells(const Job& job);
   void SampleTiles(const Job& job, SampleStats& stats);
+  template<class Mode>
+  void SampleTilesIn(const Job& job, std::atomic<uint8_t>* touched, SampleStats& stats);
   void GatherPartials(const Job& job, PartialImage& out, SampleStats& stats);
   void ProjectPoints(const TetMesh& mesh,
     const View& view,

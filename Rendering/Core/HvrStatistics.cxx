@@ -50,6 +50,7 @@ RankStatistics FrameStatistics::Totals() const
     t.LargeCells += r.LargeCells;
     t.Sampling.CellsSampled += r.Sampling.CellsSampled;
     t.Sampling.Samples += r.Sampling.Samples;
+    t.Sampling.Pieces += r.Sampling.Pieces;
     t.Sampling.Segments += r.Sampling.Segments;
     t.Sampling.Partials += r.Sampling.Partials;
     t.Sampling.ExactTests += r.Sampling.ExactTests;
@@ -99,6 +100,7 @@ nlohmann::ordered_json RankJSON(const RankStatistics& r, size_t rank)
     { "large", r.LargeCells },
     { "culled", r.Cells.CulledFrustum + r.Cells.CulledOpacity } };
   j["samples"] = r.Sampling.Samples;
+  j["pieces"] = r.Sampling.Pieces;
   j["segments"] = r.Sampling.Segments;
   j["partials_made"] = r.Sampling.Partials;
   j["partials_sent"] = r.PartialsSent;
@@ -129,6 +131,7 @@ nlohmann::ordered_json StatisticsJSON(const FrameStatistics& st)
     { "large", t.LargeCells },
     { "sampled", t.Sampling.CellsSampled } };
   j["samples"] = t.Sampling.Samples;
+  j["pieces"] = t.Sampling.Pieces;
   j["segments"] = t.Sampling.Segments;
   j["partials"] = t.Sampling.Partials;
   j["exact_tests"] = t.Sampling.ExactTests;
@@ -139,6 +142,7 @@ nlohmann::ordered_json StatisticsJSON(const FrameStatistics& st)
   j["samples_per_ray"] = st.Depth.Count;
   j["depth_range"] = { st.Depth.Begin, st.Depth.Begin + st.Depth.Step * st.Depth.Count };
   j["mode"] = ModeName(st.Mode);
+  j["integration"] = st.Integration == Integration::Exact ? "exact" : "sampled";
   j["ranks"] = st.PerRank.size();
   j["load_imbalance"] = st.LoadImbalance;
   j["bytes_sent"] = t.BytesSent;
@@ -199,6 +203,11 @@ std::string StatisticsTable(const FrameStatistics& st)
     "large cells", [](const RankStatistics& r) { return r.LargeCells; }, " %10.0f");
   row(
     "samples", [](const RankStatistics& r) { return r.Sampling.Samples; }, " %10.0f");
+  if (st.Integration == Integration::Exact)
+  {
+    row(
+      "pieces", [](const RankStatistics& r) { return r.Sampling.Pieces; }, " %10.0f");
+  }
   row(
     "segments", [](const RankStatistics& r) { return r.Sampling.Segments; }, " %10.0f");
   row(
@@ -215,10 +224,12 @@ std::string StatisticsTable(const FrameStatistics& st)
     " %10.2f");
   std::snprintf(buf,
     sizeof(buf),
-    "%d x %d, %d samples per ray, mode %s, load imbalance (slowest busy / average busy) %.3f\n",
+    "%d x %d, %s, mode %s, load imbalance (slowest busy / average busy) %.3f\n",
     st.Width,
     st.Height,
-    st.Depth.Count,
+    st.Integration == Integration::Exact
+      ? "exact integration"
+      : (std::to_string(st.Depth.Count) + " samples per ray").c_str(),
     ModeName(st.Mode),
     st.LoadImbalance);
   o << buf;

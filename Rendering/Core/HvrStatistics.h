@@ -63,6 +63,7 @@ struct FrameStatistics
   std::vector<RankStatistics> PerRank; ///< every rank's row, on every rank
   int Rank = 0;                        ///< this rank
   hvr::Mode Mode = Mode::Hybrid;
+  hvr::Integration Integration = Integration::Sampled;
   double Threshold = 0;         ///< estimated samples above which a cell was large (inf: none)
   double LoadImbalance = 1;     ///< slowest busy time / average busy time
   double StatisticsSeconds = 0; ///< this rank's time in the statistics step
@@ -77,7 +78,8 @@ struct FrameStatistics
 
 /// The frame's members: phases (this rank's steps and "statistics"), total_seconds, cells
 /// {total, culled_frustum, culled_opacity, invalid, visible, small, large, sampled}, samples,
-/// segments, partials, exact_tests, terminated_rays, peak_sample_bytes, overlapping_partials,
+/// pieces (exact integration), segments, partials, exact_tests, terminated_rays,
+/// peak_sample_bytes, overlapping_partials, integration ("sampled" or "exact"),
 /// image [W, H],
 /// samples_per_ray, depth_range, mode, ranks, load_imbalance, bytes_sent, threshold (null:
 /// none), per_rank [{rank, phases {steps..., total}, busy_seconds, cells {total, small,

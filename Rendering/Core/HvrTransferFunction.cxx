@@ -65,6 +65,19 @@ bool TransferFunction::Set(double lo,
       this->Channels[c][i] = this->Entries[4 * std::min(i, n - 1) + c];
     }
   }
+  // The default model: the table's entries.
+  this->UnitDistance = unitDistance;
+  this->OwnModel = false;
+  this->ModelX.resize(n);
+  this->ModelV.resize(4 * n);
+  for (size_t i = 0; i < n; ++i)
+  {
+    this->ModelX[i] = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1);
+    for (int c = 0; c < 4; ++c)
+    {
+      this->ModelV[4 * i + c] = this->Entries[4 * i + c];
+    }
+  }
   this->NextVisible.assign(n + 1, static_cast<int>(n));
   for (size_t i = n; i-- > 0;)
   {
@@ -89,6 +102,16 @@ bool TransferFunction::AnyVisibleCoordinates(float x0, float x1) const
   {
     return false;
   }
+  if (this->OwnModel)
+  {
+    // The model's intervals the scalars [s0, s1] touch, one more on each side for the
+    // rounding of the coordinates: any of their breakpoints visible.
+    const int last = static_cast<int>(this->ModelX.size()) - 1;
+    const double s0 = this->Lo + x0 / this->ScaleF, s1 = this->Lo + x1 / this->ScaleF;
+    const int i0 = std::max(0, this->ModelInterval(s0) - 1);
+    const int i1 = std::min(last, this->ModelInterval(s1) + 2);
+    return this->ModelNextVisible[i0] <= i1;
+  }
   // Entries that the interpolation can touch for scalars in [smin, smax], one more on each
   // side for the rounding of the interpolated scalar.
   const int i0 = std::max(0, static_cast<int>(std::floor(x0)) - 1);
@@ -96,4 +119,65 @@ bool TransferFunction::AnyVisibleCoordinates(float x0, float x1) const
   return this->NextVisible[i0] <= i1;
 }
 
+bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<double>& rgba)
+{
+  const size_t m = x.size();
+  if (m < 2 || rgba.size() != 4 * m || this->Tau.empty())
+  {
+    return false;
+  }
+  for (size_t i = 0; i < m; ++i)
+  {
+    if (!std::isfinite(x[i]) || (i > 0 && !(x[i] > x[i - 1])))
+    {
+      return false;
+    }
+  }
+  this->ModelX = x;
+  this->ModelV.resize(4 * m);
+  for (size_t i = 0; i < m; ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      const double v = rgba[4 * i + c];
+      const double clamped = std::isfinite(v) ? std::min(std::max(v, 0.0), 1.0) : 0.0;
+      this->ModelV[4 * i + c] = c < 3 ? clamped : clamped / this->UnitDistance;
+    }
+  }
+  this->ModelNextVisible.assign(m + 1, static_cast<int>(m));
+  for (size_t i = m; i-- > 0;)
+  {
+    this->ModelNextVisible[i] =
+      this->ModelV[4 * i + 3] > 0 ? static_cast<int>(i) : this->ModelNextVisible[i + 1];
+  }
+  this->OwnModel = true;
+  return true;
+}
+
+int TransferFunction::ModelInterval(double s) const
+{
+  const int m = static_cast<int>(this->ModelX.size());
+  if (!this->OwnModel)
+  {
+    // Equidistant breakpoints.
+    const double x = (s - this->Lo) / (this->Hi - this->Lo) * (m - 1);
+    const int i = x > 0 ? (x < m - 1 ? static_cast<int>(x) : m - 2) : 0;
+    return i;
+  }
+  const auto it = std::upper_bound(this->ModelX.begin(), this->ModelX.end(), s);
+  const int i = static_cast<int>(it - this->ModelX.begin()) - 1;
+  return std::min(std::max(i, 0), m - 2);
+}
+
+void TransferFunction::ModelValue(int i, double s, double out[4]) const
+{
+  const double x0 = this->ModelX[i], x1 = this->ModelX[i + 1];
+  const double sc = std::min(std::max(s, this->ModelX.front()), this->ModelX.back());
+  const double f = std::min(std::max((sc - x0) / (x1 - x0), 0.0), 1.0);
+  const double* v0 = &this->ModelV[4 * i];
+  for (int c = 0; c < 4; ++c)
+  {
+    out[c] = v0[c] + f * (v0[4 + c] - v0[c]);
+  }
+}
 } // namespace hvr

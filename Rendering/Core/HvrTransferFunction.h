@@ -75,6 +75,24 @@ public:
   int LastEntry() const { return this->Last; }
   ///@}
 
+  /// @name The piecewise-linear model the exact integration integrates (HvrExactKernel.h):
+  /// breakpoints X_0 < ... < X_m-1 (scalars) with (r, g, b, tau) at each, linear between and
+  /// constant beyond the ends. Set() makes the table's entries the breakpoints (so the exact
+  /// mode integrates the function the sampled mode samples); SetModel() gives the transfer
+  /// function's own nodes instead (when it is piecewise linear in RGB), and then the culling
+  /// (AnyVisible) follows the model.
+  ///@{
+  /// x: m >= 2 increasing scalars; values: 4 m (r, g, b in [0, 1], opacity >= 0 per unit
+  /// distance is given as the opacity a; tau = a / unitDistance as in Set()).
+  bool SetModel(const std::vector<double>& x, const std::vector<double>& rgba);
+  bool HasOwnModel() const { return this->OwnModel; }
+  /// Interval i (0 .. m-2) with X_i <= s < X_i+1, clamped to the ends.
+  int ModelInterval(double s) const;
+  double ModelBreakpoint(int i) const { return this->ModelX[i]; }
+  /// (r, g, b, tau) at s by the linear function of interval i (s clamped to [X_0, X_m-1]).
+  void ModelValue(int interval, double s, double out[4]) const;
+  ///@}
+
   /// True if every scalar maps to zero opacity.
   bool AllTransparent() const
   {
@@ -88,6 +106,10 @@ private:
   std::vector<float> Entries; // r, g, b, tau per entry
   std::vector<float> Channels[4];
   std::vector<float> Pairs[4];
+  double UnitDistance = 1;
+  bool OwnModel = false;
+  std::vector<double> ModelX, ModelV; // breakpoints, and (r, g, b, tau) at each
+  std::vector<int> ModelNextVisible;  // smallest j >= i with tau_j > 0, or m
   std::vector<float> Tau;
   std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
 };

@@ -115,6 +115,17 @@ struct DepthSampling
   int64_t FirstAtOrAfter(double z) const;
   /// Largest k in [0, Count) with Depth(k) <= z, or -1 if there is none.
   int64_t LastAtOrBefore(double z) const;
+  /// Normalized depth of the boundary before sample k (k / Count; Count: the end), the depth
+  /// unit of partial composites (HvrPartial.h).
+  float Boundary(int64_t k) const
+  {
+    return static_cast<float>(static_cast<double>(k) / this->Count);
+  }
+  /// Normalized depth of view depth z: (z - Begin) / (Step Count).
+  float Normalized(double z) const
+  {
+    return static_cast<float>((z - this->Begin) / (this->Step * this->Count));
+  }
 };
 
 /// The sampling of the visible depth range [zmin, zmax] (no samples if zmin >= zmax).

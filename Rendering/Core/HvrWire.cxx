@@ -96,8 +96,8 @@ void PackPartials(const std::vector<PixelPartial>& partials, Bytes& out)
   for (const PixelPartial& pp : partials)
   {
     Put<uint32_t>(p, pp.Pixel);
-    Put<uint32_t>(p, static_cast<uint32_t>(pp.P.First));
-    Put<uint32_t>(p, static_cast<uint32_t>(pp.P.Last));
+    Put<float>(p, pp.P.ZStart);
+    Put<float>(p, pp.P.ZEnd);
     Put<uint16_t>(p, ToFixed(pp.P.R));
     Put<uint16_t>(p, ToFixed(pp.P.G));
     Put<uint16_t>(p, ToFixed(pp.P.B));
@@ -108,7 +108,6 @@ void PackPartials(const std::vector<PixelPartial>& partials, Bytes& out)
 bool UnpackPartials(const uint8_t* data,
   size_t size,
   int64_t pixels,
-  int32_t samples,
   std::vector<PixelPartial>& out,
   std::string& error)
 {
@@ -130,23 +129,25 @@ bool UnpackPartials(const uint8_t* data,
   {
     PixelPartial pp;
     pp.Pixel = Get<uint32_t>(p);
-    const uint32_t first = Get<uint32_t>(p);
-    const uint32_t last = Get<uint32_t>(p);
+    const float z0 = Get<float>(p);
+    const float z1 = Get<float>(p);
     pp.P.R = FromFixed(Get<uint16_t>(p));
     pp.P.G = FromFixed(Get<uint16_t>(p));
     pp.P.B = FromFixed(Get<uint16_t>(p));
     pp.P.A = FromFixed(Get<uint16_t>(p));
-    if (static_cast<int64_t>(pp.Pixel) >= pixels || first > last ||
-      static_cast<int64_t>(last) >= samples)
+    // 0 <= z0 <= z1 <= 1 (up to the tolerance), which NaN fails.
+    const float tol = PartialDepthTolerance;
+    if (static_cast<int64_t>(pp.Pixel) >= pixels || !(z0 >= -tol) || !(z0 <= z1) ||
+      !(z1 <= 1.f + tol))
     {
       out.resize(start);
       error = "partials message: entry " + std::to_string(i) + " has pixel " +
-        std::to_string(pp.Pixel) + " or samples [" + std::to_string(first) + ", " +
-        std::to_string(last) + "] out of range";
+        std::to_string(pp.Pixel) + " or depths [" + std::to_string(z0) + ", " + std::to_string(z1) +
+        "] out of range";
       return false;
     }
-    pp.P.First = static_cast<int32_t>(first);
-    pp.P.Last = static_cast<int32_t>(last);
+    pp.P.ZStart = z0;
+    pp.P.ZEnd = z1;
     out.push_back(pp);
   }
   return true;

@@ -1,14 +1,15 @@
 // Messages of the distributed scheme, as bytes: partial composites, large cells and image
 // tiles, each behind a checked header (magic, version, kind, count, payload size).
 //
-// A partial travels in 20 bytes, pixel address included: pixel (uint32), first and last
-// sample (uint32 each), premultiplied R, G, B and opacity as 16-bit fixed point (error
-// <= 7.7e-6 per value). A large cell travels with its four vertices (view-independent world
-// coordinates, doubles) and its four scalars (or one cell scalar repeated).
+// A partial travels in 20 bytes, pixel address included: pixel (uint32), its depth interval
+// (two floats, the frame's normalized depth), premultiplied R, G, B and opacity as 16-bit
+// fixed point (error <= 7.7e-6 per value). A large cell travels with its four vertices
+// (view-independent world coordinates, doubles) and its four scalars (or one cell scalar repeated).
 //
 // Unpacking never trusts the bytes: a wrong magic, version or kind, a truncated payload, a
-// count that does not match the size, a pixel outside the receiver's image or a sample index
-// out of range gives false and a message, never an out-of-bounds read.
+// count that does not match the size, a pixel outside the receiver's image or a depth
+// interval outside [0, 1] (or NaN, or reversed) gives false and a message, never an
+// out-of-bounds read.
 #ifndef HvrWire_h
 #define HvrWire_h
 
@@ -58,11 +59,10 @@ struct LargeCell
 using Bytes = std::vector<uint8_t>;
 
 void PackPartials(const std::vector<PixelPartial>& partials, Bytes& out);
-/// Appends to `out`. pixels: the receiver's image size (W*H); samples: S.
+/// Appends to `out`. pixels: the receiver's image size (W*H).
 bool UnpackPartials(const uint8_t* data,
   size_t size,
   int64_t pixels,
-  int32_t samples,
   std::vector<PixelPartial>& out,
   std::string& error);
 

@@ -435,7 +435,7 @@ TEST(Distributed, AnAbortOnOneRankStopsEveryRankWithoutDeadlock)
 
 TEST(Wire, RoundTripsAndRejectsBadInput)
 {
-  std::vector<hvr::PixelPartial> ps = { { 5, { 0.25f, 0.5f, 0.125f, 0.75f, 3, 9 } },
+  std::vector<hvr::PixelPartial> ps = { { 5, { 0.25f, 0.5f, 0.125f, 0.75f, 0.25f, 0.75f } },
     { 99, { 0, 0, 0, 1, 0, 0 } } };
   hvr::Bytes b;
   hvr::PackPartials(ps, b);
@@ -443,23 +443,32 @@ TEST(Wire, RoundTripsAndRejectsBadInput)
   EXPECT_LE(hvr::WirePartialBytes, 24u);
   std::vector<hvr::PixelPartial> back;
   std::string err;
-  ASSERT_TRUE(hvr::UnpackPartials(b.data(), b.size(), 100, 10, back, err)) << err;
+  ASSERT_TRUE(hvr::UnpackPartials(b.data(), b.size(), 100, back, err)) << err;
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].Pixel, 5u);
-  EXPECT_EQ(back[0].P.First, 3);
-  EXPECT_EQ(back[0].P.Last, 9);
+  EXPECT_EQ(back[0].P.ZStart, 0.25f);
+  EXPECT_EQ(back[0].P.ZEnd, 0.75f);
   EXPECT_NEAR(back[0].P.G, 0.5f, 1e-5f);
   back.clear();
-  EXPECT_FALSE(hvr::UnpackPartials(b.data(), b.size(), 50, 10, back, err)); // pixel 99
+  EXPECT_FALSE(hvr::UnpackPartials(b.data(), b.size(), 50, back, err)); // pixel 99
   EXPECT_TRUE(back.empty());
-  EXPECT_FALSE(hvr::UnpackPartials(b.data(), b.size(), 100, 5, back, err)); // sample 9
+  // Depths outside [0, 1], reversed or NaN.
+  for (const auto& z : std::vector<std::pair<float, float>>{
+         { -0.5f, 0.5f }, { 0.5f, 1.5f }, { 0.75f, 0.25f }, { std::nanf(""), 0.5f } })
+  {
+    std::vector<hvr::PixelPartial> bad = { { 5,
+      { 0.25f, 0.5f, 0.125f, 0.75f, z.first, z.second } } };
+    hvr::Bytes bb;
+    hvr::PackPartials(bad, bb);
+    EXPECT_FALSE(hvr::UnpackPartials(bb.data(), bb.size(), 100, back, err)) << z.first;
+  }
   std::vector<hvr::LargeCell> noCells;
   EXPECT_FALSE(hvr::UnpackCells(b.data(), b.size(), noCells, err)); // wrong kind
   // Random bytes and every truncation: never accepted as something else, never a crash.
   std::mt19937 rng(1);
   for (size_t cut = 0; cut < b.size(); ++cut)
   {
-    EXPECT_FALSE(hvr::UnpackPartials(b.data(), cut, 100, 10, back, err));
+    EXPECT_FALSE(hvr::UnpackPartials(b.data(), cut, 100, back, err));
   }
   for (int trial = 0; trial < 2000; ++trial)
   {
@@ -470,7 +479,7 @@ TEST(Wire, RoundTripsAndRejectsBadInput)
     }
     hvr::TileImage t;
     std::vector<hvr::LargeCell> cells;
-    hvr::UnpackPartials(junk.data(), junk.size(), 100, 10, back, err);
+    hvr::UnpackPartials(junk.data(), junk.size(), 100, back, err);
     hvr::UnpackCells(junk.data(), junk.size(), cells, err);
     hvr::UnpackTile(junk.data(), junk.size(), 10, 10, t, err);
   }

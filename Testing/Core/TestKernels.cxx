@@ -183,6 +183,7 @@ TEST(Kernels, SIMDSampleKernelMatchesTheReference)
     const float stop = trial % 2 ? 0.999f : 2.f;
     hvr::RayState a, b;
     a.Length = b.Length = 0.01f + 0.1f * u(rng);
+    a.Samples = b.Samples = 8000;
     std::vector<hvr::Partial> pa, pb;
     const int64_t na = hvr::SampleRayReference(tf, segs.data(), count, stop, a, pa);
     const int64_t nb = hvr::SampleRay(tf, segs.data(), count, stop, b, pb);
@@ -193,8 +194,8 @@ TEST(Kernels, SIMDSampleKernelMatchesTheReference)
     ASSERT_EQ(pa.size(), pb.size()) << "trial " << trial;
     for (size_t i = 0; i < pa.size(); ++i)
     {
-      EXPECT_EQ(pa[i].First, pb[i].First);
-      EXPECT_LE(std::abs(pa[i].Last - pb[i].Last), 1);
+      EXPECT_EQ(pa[i].ZStart, pb[i].ZStart);
+      EXPECT_LE(std::fabs(pa[i].ZEnd - pb[i].ZEnd), 1.f / a.Samples + 1e-7f);
       for (float hvr::Partial::*c :
         { &hvr::Partial::R, &hvr::Partial::G, &hvr::Partial::B, &hvr::Partial::A })
       {

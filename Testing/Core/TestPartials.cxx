@@ -51,19 +51,20 @@ TEST(Partials, AnySplitIntoRunsCompositesLikeTheSamples)
     float ref[4];
     Direct(samples, ref);
     // Cut into runs at random, each run a partial (eq. 2), then composite the partials in a
-    // shuffled order (the compositor sorts by First, eq. 3).
+    // shuffled order (the compositor sorts by ZStart, eq. 3). Sample k is the depth slab
+    // [k / n, (k + 1) / n].
     std::vector<hvr::Partial> partials;
     hvr::Partial cur;
-    cur.First = 0;
+    cur.ZStart = 0;
     for (int k = 0; k < n; ++k)
     {
       hvr::AddSample(cur, samples[k].r, samples[k].g, samples[k].b, samples[k].a);
-      cur.Last = k;
+      cur.ZEnd = static_cast<float>(k + 1) / n;
       if (k + 1 == n || rng() % 3 == 0)
       {
         partials.push_back(cur);
         cur = hvr::Partial();
-        cur.First = k + 1;
+        cur.ZStart = static_cast<float>(k + 1) / n;
       }
     }
     std::shuffle(partials.begin(), partials.end(), rng);
@@ -79,28 +80,33 @@ TEST(Partials, AnySplitIntoRunsCompositesLikeTheSamples)
 TEST(Partials, ConcatenateIsAssociativeAndIs24Bytes)
 {
   static_assert(sizeof(hvr::Partial) == 24, "");
-  hvr::Partial a{ 0.1f, 0.2f, 0.3f, 0.4f, 0, 3 }, b{ 0.2f, 0.1f, 0.0f, 0.5f, 4, 9 },
-    c{ 0.05f, 0.05f, 0.3f, 0.6f, 10, 12 };
+  hvr::Partial a{ 0.1f, 0.2f, 0.3f, 0.4f, 0.f, 0.25f }, b{ 0.2f, 0.1f, 0.0f, 0.5f, 0.25f, 0.75f },
+    c{ 0.05f, 0.05f, 0.3f, 0.6f, 0.75f, 1.f };
   const hvr::Partial l = hvr::Concatenate(hvr::Concatenate(a, b), c);
   const hvr::Partial r = hvr::Concatenate(a, hvr::Concatenate(b, c));
   EXPECT_NEAR(l.R, r.R, 1e-7f);
   EXPECT_NEAR(l.A, r.A, 1e-7f);
-  EXPECT_EQ(l.First, 0);
-  EXPECT_EQ(l.Last, 12);
+  EXPECT_EQ(l.ZStart, 0.f);
+  EXPECT_EQ(l.ZEnd, 1.f);
 }
 
-TEST(Partials, OverlappingRunsAreReported)
+TEST(Partials, OverlappingRunsAreReportedMeetingOnesAreNot)
 {
-  hvr::Partial p[2] = { { 0, 0, 0, 0.5f, 0, 5 }, { 0, 0, 0, 0.5f, 5, 7 } };
+  // One sample slab of 1/1000 shared: an overlap. Meeting within rounding (exact mode's
+  // neighbouring faces): not.
+  hvr::Partial p[2] = { { 0, 0, 0, 0.5f, 0.f, 0.006f }, { 0, 0, 0, 0.5f, 0.005f, 0.007f } };
   float acc[4] = { 0, 0, 0, 0 };
   EXPECT_EQ(hvr::CompositePixel(p, p + 2, acc), 1);
+  hvr::Partial q[2] = { { 0, 0, 0, 0.5f, 0.f, 0.5f },
+    { 0, 0, 0, 0.5f, std::nextafter(0.5f, 0.f), 0.7f } };
+  EXPECT_EQ(hvr::CompositePixel(q, q + 2, acc), 0);
 }
 
 TEST(Partials, CompositeImageFromCSR)
 {
   hvr::PartialImage img;
   img.Clear(2, 1);
-  img.Partials = { { 0.5f, 0, 0, 0.5f, 10, 20 }, { 0, 0.25f, 0, 0.25f, 0, 9 } };
+  img.Partials = { { 0.5f, 0, 0, 0.5f, 0.5f, 1.f }, { 0, 0.25f, 0, 0.25f, 0.f, 0.5f } };
   img.Offsets = { 0, 2, 2 };
   std::vector<float> rgba;
   hvr::CompositeStats st;

@@ -1,0 +1,100 @@
+#include "HvrExactKernel.h"
+
+#include "HvrExactIntegral.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hvr
+{
+namespace
+{
+// Opens a partial at zIn unless the ray's open partial ends there (to within float rounding
+// of the two cells' computations of their shared face).
+void ContinueOrOpen(RayState& ray, float zIn, std::vector<Partial>& closed)
+{
+  const float tolerance = 4.f * std::numeric_limits<float>::epsilon() * std::fabs(ray.ZLast);
+  if (!(ray.HasOpen && std::fabs(zIn - ray.ZLast) <= tolerance))
+  {
+    CloseRay(ray, closed);
+    ray.Open = Partial();
+    ray.OpenT = 1.f;
+    ray.ZFirst = zIn;
+    ray.HasOpen = true;
+  }
+}
+} // namespace
+
+int64_t IntegrateRay(const TransferFunction& tf,
+  const ExactSegment* segs,
+  int32_t n,
+  float stop,
+  RayState& ray,
+  std::vector<Partial>& closed)
+{
+  int64_t pieces = 0;
+  for (int32_t i = 0; i < n && !ray.Done; ++i)
+  {
+    const ExactSegment& s = segs[i];
+    ContinueOrOpen(ray, s.ZIn, closed);
+    // The ray's opacity reaches `stop` when the open partial's transmittance falls to stopT.
+    const double front = ray.Front;
+    const double stopT =
+      stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
+    double T = ray.OpenT, R = ray.Open.R, G = ray.Open.G, B = ray.Open.B;
+    // The pieces between the breakpoints the scalar crosses, in the ray's order.
+    const double z0 = s.ZIn, z1 = s.ZOut, s0 = s.Value, ds = s.Slope;
+    const double sEnd = s0 + ds * (z1 - z0);
+    int k = tf.ModelInterval(s0);
+    const int kEnd = tf.ModelInterval(sEnd);
+    const int step = kEnd >= k ? 1 : -1;
+    double za = z0, sa = s0;
+    double va[4];
+    tf.ModelValue(k, sa, va);
+    while (true)
+    {
+      // This piece ends at the interval's far breakpoint, or at the segment's end.
+      double zb = z1, sb = sEnd;
+      if (k != kEnd)
+      {
+        sb = tf.ModelBreakpoint(step > 0 ? k + 1 : k);
+        zb = ds != 0 ? std::min(z1, std::max(za, z0 + (sb - s0) / ds)) : z1;
+      }
+      double vb[4];
+      tf.ModelValue(k, sb, vb);
+      const double length = (zb - za) * ray.Length;
+      const double a = va[3] * length, b = vb[3] * length;
+      if (a > 0 || b > 0)
+      {
+        const PieceIntegral p = IntegratePiece(a, b, va, vb);
+        R += T * p.Color[0];
+        G += T * p.Color[1];
+        B += T * p.Color[2];
+        T *= p.Transmittance;
+        ++pieces;
+      }
+      za = zb;
+      sa = sb;
+      if (T <= stopT)
+      {
+        ray.Done = true;
+        break;
+      }
+      if (k == kEnd)
+      {
+        break;
+      }
+      k += step;
+      tf.ModelValue(k, sa, va);
+    }
+    ray.Open.R = static_cast<float>(R);
+    ray.Open.G = static_cast<float>(G);
+    ray.Open.B = static_cast<float>(B);
+    ray.OpenT = static_cast<float>(T);
+    ray.Open.A = static_cast<float>(1.0 - T);
+    ray.ZLast = ray.Done ? static_cast<float>(za) : s.ZOut;
+  }
+  return pieces;
+}
+} // namespace hvr
