@@ -23,6 +23,8 @@ find_package(ParaView 5.11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # SIMD with run-time dispatch (Debian: libhwy-dev).
 find_package(hwy REQUIRED)
+# oneTBB behind the core's ParallelFor seam (Debian: libtbb-dev), optional.
+find_package(TBB QUIET)
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")

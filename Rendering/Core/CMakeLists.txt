@@ -32,7 +32,6 @@ target_link_libraries(HybridVolumeCore PUBLIC Threads::Threads nlohmann_json::nl
 target_link_libraries(HybridVolumeCore PRIVATE hwy::hwy)
 # oneTBB (Debian libtbb-dev) behind the ParallelFor seam, measured against vtkSMPTools'
 # STDThread backend (docs/BENCHMARK-SPEED.md); optional.
-find_package(TBB QUIET)
 if (TARGET TBB::tbb)
   target_link_libraries(HybridVolumeCore PRIVATE TBB::tbb)
   target_compile_definitions(HybridVolumeCore PRIVATE HVR_USE_TBB=1)
