@@ -72,8 +72,8 @@ bool HasTBB()
 ParallelFor TBBFor(int threads)
 {
 #if HVR_USE_TBB
-  auto arena =
-    std::make_shared<tbb::task_arena>(threads > 0 ? threads : tbb::task_arena::automatic);
+  const int automatic = tbb::task_arena::automatic; // a copy: the member has no definition
+  auto arena = std::make_shared<tbb::task_arena>(threads > 0 ? threads : automatic);
   return [arena](int64_t n, int64_t grain, const RangeFunction& f)
   {
     if (n <= 0)
