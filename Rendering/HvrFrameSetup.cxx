@@ -2,36 +2,297 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
-#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
-bool HvrCameraFromRenderer(vtkRenderer* ren, int width, int height, hvr::Camera& hc)
+namespace
 {
-  vtkCamera* cam = ren->GetActiveCamera();
-  cam->GetPosition(hc.Position);
-  cam->GetFocalPoint(hc.FocalPoint);
-  cam->GetViewUp(hc.ViewUp);
-  hc.Parallel = cam->GetParallelProjection() != 0;
-  hc.ParallelScale = cam->GetParallelScale();
-  hc.ViewAngle = cam->GetViewAngle();
-  if (cam->GetUseHorizontalViewAngle() && height > 0)
+// Relative size below which a structural zero of the matrices (skew, a depth that varies
+// across the image) is taken as rounding: VTK computes the matrices in double, so products
+// such as the off-axis world-to-screen turn leave errors of about 1e-16.
+constexpr double Tolerance = 1e-9;
+
+double Dot(const double* a, const double* b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+double Norm(const double* a)
+{
+  return std::sqrt(Dot(a, a));
+}
+
+void Cross(const double* a, const double* b, double* c)
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+std::string Number(double v)
+{
+  char s[32];
+  std::snprintf(s, sizeof(s), "%.6g", v);
+  return s;
+}
+
+// Empty if the 3x3 part of mv is orthonormal and its last row is (0, 0, 0, 1), else what
+// it is instead.
+std::string NotRigid(const double mv[16])
+{
+  double worst = 0;
+  for (int r = 0; r < 3; ++r)
   {
-    const double aspect = static_cast<double>(width) / height;
-    hc.ViewAngle = 2.0 * std::atan(std::tan(hc.ViewAngle * 0.5 * vtkMath::Pi() / 180.0) / aspect) *
-      180.0 / vtkMath::Pi();
+    for (int q = 0; q < 3; ++q)
+    {
+      worst = std::max(worst, std::fabs(Dot(mv + 4 * r, mv + 4 * q) - (r == q ? 1.0 : 0.0)));
+    }
   }
-  double clip[2];
-  cam->GetClippingRange(clip);
-  hc.Near = clip[0];
-  hc.Far = clip[1];
-  const double* wc = cam->GetWindowCenter();
-  return wc[0] == 0 && wc[1] == 0 && !cam->GetUseOffAxisProjection();
+  if (!(worst < Tolerance))
+  {
+    double dots[3] = { Dot(mv, mv + 4), Dot(mv, mv + 8), Dot(mv + 4, mv + 8) };
+    return "the camera's model-view matrix (world to eye) is not a rotation and a translation: "
+           "its 3x3 part has rows of lengths " +
+      Number(Norm(mv)) + ", " + Number(Norm(mv + 4)) + ", " + Number(Norm(mv + 8)) +
+      " with dot products " + Number(dots[0]) + ", " + Number(dots[1]) + ", " + Number(dots[2]) +
+      " (a ModelTransformMatrix or UserViewTransform that scales or shears); scale the volume "
+      "instead (vtkVolume's scale or user matrix)";
+  }
+  if (mv[12] != 0 || mv[13] != 0 || mv[14] != 0 || mv[15] != 1)
+  {
+    return "the camera's model-view matrix (world to eye) is projective: its last row is (" +
+      Number(mv[12]) + ", " + Number(mv[13]) + ", " + Number(mv[14]) + ", " + Number(mv[15]) +
+      ") instead of (0, 0, 0, 1)";
+  }
+  return std::string();
+}
+
+// Writes p = K [R | t] with K in the core's form (a frustum or box matrix: x from x and z,
+// y from y and z, depth from z only) and [R | t] rigid: mvOut = [R | t] mv, pOut = K. This is
+// what an off-axis frustum (its eye position and turned screen), a stereo eye or a
+// perspective view shear put into VTK's projection: a move or turn of the eye. Returns the
+// reason if p is none of these.
+std::string Factor(const double mv[16], const double p[16], double mvOut[16], double pOut[16])
+{
+  double q[16];
+  const double* lw = p + 12;
+  const double k = Norm(lw);
+  const bool ortho = !(k > Tolerance * std::fabs(p[15]));
+  // The same projection with w normalized: |w's linear part| = 1 (perspective: w is then
+  // the depth along the view direction) or w = 1 (orthographic).
+  const double s = ortho ? (p[15] != 0 ? 1.0 / p[15] : 0.0) : 1.0 / k;
+  if (!(s != 0) || !std::isfinite(s))
+  {
+    return "the projection's w row is zero";
+  }
+  for (int i = 0; i < 16; ++i)
+  {
+    q[i] = p[i] * s;
+  }
+  const double *lx = q, *ly = q + 4, *lz = q + 8;
+  double d[3], e[3] = { 0, 0, 0 }; // view direction and eye position, in eye coordinates
+  if (ortho)
+  {
+    // Rays are parallel and x, y constant along them: along lx x ly, towards growing depth.
+    Cross(lx, ly, d);
+    const double n = Norm(d);
+    if (!(n > 0))
+    {
+      return "the projection is degenerate (its x and y rows are parallel)";
+    }
+    const double sign = Dot(lz, d) < 0 ? -1.0 : 1.0;
+    for (int i = 0; i < 3; ++i)
+    {
+      d[i] *= sign / n;
+    }
+  }
+  else
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      d[i] = q[12 + i];
+    }
+    // The eye: x, y and w are zero there.
+    double c[3];
+    Cross(ly, d, c);
+    const double det = Dot(lx, c);
+    if (!(std::fabs(det) > Tolerance * Norm(lx) * Norm(ly)))
+    {
+      return "the projection is degenerate (its x, y and w rows are dependent)";
+    }
+    const double b[3] = { -q[3], -q[7], -q[15] };
+    // Cramer's rule on the rows lx, ly, d.
+    double a0[3], a1[3], a2[3];
+    Cross(ly, d, a0);
+    Cross(d, lx, a1);
+    Cross(lx, ly, a2);
+    for (int i = 0; i < 3; ++i)
+    {
+      e[i] = (b[0] * a0[i] + b[1] * a1[i] + b[2] * a2[i]) / det;
+    }
+  }
+  // y = fy Up + cy d, x = fx Right + skew Up + cx d, depth = kz d (+ nothing across).
+  const double cy = Dot(ly, d);
+  double up[3] = { ly[0] - cy * d[0], ly[1] - cy * d[1], ly[2] - cy * d[2] };
+  const double fy = Norm(up);
+  const double cx = Dot(lx, d);
+  double right[3];
+  double skew = 0, fx = 0;
+  if (fy > 0)
+  {
+    for (double& u : up)
+    {
+      u /= fy;
+    }
+    skew = Dot(lx, up);
+    for (int i = 0; i < 3; ++i)
+    {
+      right[i] = lx[i] - cx * d[i] - skew * up[i];
+    }
+    fx = Norm(right);
+  }
+  if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
+  {
+    return "the projection is degenerate (it maps the view to a line or a point)";
+  }
+  for (double& r : right)
+  {
+    r /= fx;
+  }
+  if (std::fabs(skew) > Tolerance * fx)
+  {
+    return "the projection is skewed (its image axes are not perpendicular: skew " +
+      Number(skew / fx) + ")";
+  }
+  const double kz = Dot(lz, d);
+  const double across[3] = { lz[0] - kz * d[0], lz[1] - kz * d[1], lz[2] - kz * d[2] };
+  if (Norm(across) > Tolerance * Norm(lz))
+  {
+    return ortho ? "the parallel projection is oblique (a view shear: its rays are not "
+                   "perpendicular to its depth planes)"
+                 : "the projection's depth planes are not perpendicular to the view direction";
+  }
+  // [R | t]: rows right, up, -d; the eye goes to the origin.
+  double rt[16] = { 0 };
+  for (int i = 0; i < 3; ++i)
+  {
+    rt[i] = right[i];
+    rt[4 + i] = up[i];
+    rt[8 + i] = -d[i];
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    rt[4 * r + 3] = -Dot(rt + 4 * r, e);
+  }
+  rt[15] = 1;
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      double v = 0;
+      for (int j = 0; j < 4; ++j)
+      {
+        v += rt[4 * r + j] * mv[4 * j + c];
+      }
+      mvOut[4 * r + c] = v;
+    }
+  }
+  for (int i = 0; i < 16; ++i)
+  {
+    pOut[i] = 0;
+  }
+  pOut[0] = fx;
+  pOut[5] = fy;
+  pOut[10] = -kz;
+  if (ortho)
+  {
+    pOut[3] = q[3];
+    pOut[7] = q[7];
+    pOut[11] = q[11];
+    pOut[15] = 1;
+  }
+  else
+  {
+    pOut[2] = -cx;
+    pOut[6] = -cy;
+    pOut[11] = Dot(lz, e) + q[11];
+    pOut[14] = -1;
+  }
+  return std::string();
+}
+} // namespace
+
+bool HvrViewFromRenderer(vtkRenderer* ren,
+  int width,
+  int height,
+  HvrCameraMatrices& m,
+  hvr::View& view,
+  std::string& error)
+{
+  error.clear();
+  vtkCamera* cam = ren->GetActiveCamera();
+  // As VTK's OpenGL camera: the projection for the aspect of this renderer's part of the
+  // current tile (the whole viewport unless a large image is rendered in tiles).
+  const double aspect = ren->GetTiledAspectRatio();
+  const double* mv = cam->GetModelViewTransformMatrix()->GetData();
+  const double* p = cam->GetProjectionTransformMatrix(aspect, -1, 1)->GetData();
+  std::copy(mv, mv + 16, m.ModelView);
+  std::copy(p, p + 16, m.Projection);
+  error = NotRigid(mv);
+  if (!error.empty())
+  {
+    return false;
+  }
+  if (view.SetFromMatrices(mv, p, width, height))
+  {
+    return true; // already in the core's form: window centre, tiles, parallel or not
+  }
+  error = Factor(mv, p, m.ModelView, m.Projection);
+  if (!error.empty())
+  {
+    return false;
+  }
+  if (view.SetFromMatrices(m.ModelView, m.Projection, width, height))
+  {
+    return true;
+  }
+  if (width > hvr::View::MaxImageSize || height > hvr::View::MaxImageSize)
+  {
+    error = "the image (" + std::to_string(width) + " x " + std::to_string(height) +
+      ") is larger than " + std::to_string(hvr::View::MaxImageSize) + " pixels across";
+  }
+  else
+  {
+    error = "degenerate camera (position equals focal point, view up parallel to the view "
+            "direction, a clipping range that is empty or starts at or behind the eye, or an "
+            "invalid view angle or parallel scale)";
+  }
+  return false;
+}
+
+bool HvrViewWithDepthRange(const HvrCameraMatrices& m,
+  int width,
+  int height,
+  double n,
+  double f,
+  hvr::View& view)
+{
+  double p[16];
+  std::copy(m.Projection, m.Projection + 16, p);
+  // OpenGL's mappings of [n, f] to [-1, 1], in the form HvrViewFromRenderer leaves.
+  const bool ortho = p[14] == 0;
+  p[10] = ortho ? -2.0 / (f - n) : -(f + n) / (f - n);
+  p[11] = ortho ? -(f + n) / (f - n) : -2.0 * f * n / (f - n);
+  return view.SetFromMatrices(m.ModelView, p, width, height);
 }
 
 void HvrTransferFunctionFromProperty(vtkVolumeProperty* prop,

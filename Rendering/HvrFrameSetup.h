@@ -6,15 +6,50 @@
 #include "HvrTransferFunction.h"
 #include "HvrView.h"
 
+#include <string>
 #include <vector>
 
 class vtkRenderer;
 class vtkVolumeProperty;
 
-/// The renderer's active camera for an image of width x height (vertical view angle, so a
-/// horizontal one is converted). Returns false if the camera uses a window centre or an
-/// off-axis projection, which the core does not support (the camera is then centred).
-bool HvrCameraFromRenderer(vtkRenderer* ren, int width, int height, hvr::Camera& camera);
+/// The camera as the core takes it (row-major, OpenGL conventions): a rigid world -> eye
+/// transform and an eye -> clip projection that is a perspective frustum (possibly
+/// asymmetric) or an orthographic box, with no skew and depth along the view direction.
+struct HvrCameraMatrices
+{
+  double ModelView[16];
+  double Projection[16];
+};
+
+/// The view of the renderer's active camera for its tiled viewport of width x height pixels,
+/// from the camera's own matrices as VTK's OpenGL mappers take them:
+/// GetModelViewTransformMatrix() and GetProjectionTransformMatrix(GetTiledAspectRatio(), -1, 1).
+/// So everything VTK's camera puts into its projection is honoured: window centre, parallel
+/// or perspective projection, the tiles of a large screenshot (vtkRenderLargeImage,
+/// vtkWindowToImageFilter scale, ParaView's SaveScreenshot at another resolution), the
+/// off-axis frustum of screen corners and eye position, stereo eyes, a perspective view
+/// shear, an explicit projection matrix of that kind. A projection that moves or turns the
+/// eye (off-axis, stereo, shear) is brought into the core's form by moving that motion into
+/// the model-view. Returns false with the reason in `error` for a camera the core cannot
+/// render: a model-view that is not rigid (a ModelTransformMatrix or UserViewTransform that
+/// scales or shears), a skewed or oblique projection (a parallel projection with a view
+/// shear), a degenerate camera or image. `matrices` receives what the view was set from.
+bool HvrViewFromRenderer(vtkRenderer* ren,
+  int width,
+  int height,
+  HvrCameraMatrices& matrices,
+  hvr::View& view,
+  std::string& error);
+
+/// The view of `matrices` with the depth mapping of the projection replaced by one of
+/// [nearDepth, farDepth] (view depths), e.g. the clipping range reduced over the ranks.
+/// Returns false for a range the projection cannot take.
+bool HvrViewWithDepthRange(const HvrCameraMatrices& matrices,
+  int width,
+  int height,
+  double nearDepth,
+  double farDepth,
+  hvr::View& view);
 
 /// The volume property's colour (RGB or gray) and scalar-opacity functions sampled at `size`
 /// scalars over range, with its ScalarOpacityUnitDistance (1 if not positive).

@@ -153,7 +153,6 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   std::string Table;
   std::string ParallelTable;
   std::string Summary;
-  bool WarnedCamera = false;
   bool WarnedInvalid = false;
 };
 
@@ -326,16 +325,18 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
   Internals& in = *this->Internal;
   int x0 = 0, y0 = 0;
   ren->GetTiledSizeAndOrigin(&s.Width, &s.Height, &x0, &y0);
-  hvr::Camera hc;
-  if (!HvrCameraFromRenderer(ren, s.Width, s.Height, hc) && !in.WarnedCamera)
-  {
-    vtkWarningMacro("Window centre and off-axis projection are not supported; rendering with "
-                    "a centred projection.");
-    in.WarnedCamera = true;
-  }
-  // The z-buffer is converted with this rank's own projection.
+  // The camera's own matrices for this tile of the viewport; the z-buffer is converted with
+  // this rank's projection as it is.
+  HvrCameraMatrices matrices;
+  std::string cameraError;
   hvr::View zview;
-  const bool viewOk = zview.Set(hc, s.Width, s.Height);
+  const bool viewOk = HvrViewFromRenderer(ren, s.Width, s.Height, matrices, zview, cameraError);
+  double depth[2] = { VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  if (viewOk)
+  {
+    depth[0] = zview.NearDepth();
+    depth[1] = zview.FarDepth();
+  }
   double range[2];
   if (!in.Input.ScalarRange(range))
   {
@@ -343,26 +344,34 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
     range[1] = -VTK_DOUBLE_MAX;
   }
   // In parallel the ranks agree on the image size and a usable camera, and reduce the
-  // clipping and scalar ranges, before anything collective of the frame.
+  // clipping and scalar ranges, before anything collective of the frame. Every rank must
+  // sample the same positions: equal cameras give equal matrices, but each rank may have
+  // reset its clipping range to its own piece (plain VTK; ParaView gives every rank the
+  // range of the global bounds). If the ranges differ, every rank replaces its depth mapping
+  // with the union of them, computed the same way on every rank.
   bool agreed = true;
+  bool sameDepth = true;
   if (parallel)
   {
-    double agree[9] = { viewOk ? 1.0 : 0.0,
+    double agree[11] = { viewOk ? 1.0 : 0.0,
       static_cast<double>(s.Width),
       -static_cast<double>(s.Width),
       static_cast<double>(s.Height),
       -static_cast<double>(s.Height),
-      hc.Near,
-      -hc.Far,
+      depth[0],
+      -depth[1],
+      viewOk ? -depth[0] : VTK_DOUBLE_MAX,
+      viewOk ? depth[1] : VTK_DOUBLE_MAX,
       range[0],
       -range[1] };
-    double out[9];
-    this->Controller->AllReduce(agree, out, 9, vtkCommunicator::MIN_OP);
+    double out[11];
+    this->Controller->AllReduce(agree, out, 11, vtkCommunicator::MIN_OP);
     agreed = out[1] == -out[2] && out[3] == -out[4];
-    hc.Near = out[5];
-    hc.Far = -out[6];
-    range[0] = out[7];
-    range[1] = -out[8];
+    sameDepth = out[5] == -out[7] && -out[6] == out[8];
+    depth[0] = out[5];
+    depth[1] = -out[6];
+    range[0] = out[9];
+    range[1] = -out[10];
     this->UpdateGlobalBounds(); // so that the next frame's culling agrees on every rank
     if (agreed && out[0] == 0.0 && viewOk && s.Width > 0 && s.Height > 0)
     {
@@ -378,8 +387,7 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
   }
   if (!viewOk)
   {
-    vtkErrorMacro("Degenerate camera (position equals focal point, view up parallel to the "
-                  "view direction, or invalid angle/scale/clipping range).");
+    vtkErrorMacro("Cannot render this camera: " << cameraError << ".");
     return false;
   }
   if (!agreed)
@@ -392,7 +400,15 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
     range[0] = 0; // no finite scalar anywhere: any table will do
     range[1] = 1;
   }
-  s.View.Set(hc, s.Width, s.Height);
+  s.View = zview;
+  if (!sameDepth && !HvrViewWithDepthRange(matrices, s.Width, s.Height, depth[0], depth[1], s.View))
+  {
+    // Cannot happen for valid views (the union of their ranges is valid); the frame goes on
+    // (it is collective) with this rank's own range.
+    vtkWarningMacro("The ranks' clipping ranges cannot be joined ("
+      << depth[0] << " .. " << depth[1] << "); rendering with this rank's own.");
+    s.View = zview;
+  }
   HvrTransferFunctionFromProperty(
     vol->GetProperty(), range, this->TransferFunctionTableSize, in.TF);
   hvr::FrameOptions& o = s.Options;
