@@ -7,7 +7,8 @@ set(_hvr_vtk_tests
   TestOpaqueGeometry
   TestBadInput
   TestVTKIntegratorConventions
-  TestThreads)
+  TestThreads
+  TestCameraProjections)
 set(_hvr_test_sources)
 foreach (_t IN LISTS _hvr_vtk_tests)
   list(APPEND _hvr_test_sources ${_t}.cxx)
@@ -18,7 +19,7 @@ target_include_directories(HybridVolumeRenderTests PRIVATE "${CMAKE_CURRENT_SOUR
 target_link_libraries(HybridVolumeRenderTests PRIVATE
   HybridVolume::Rendering HybridVolume::Filters HybridVolume::Core HybridVolumePresets
   VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
-  VTK::FiltersSources VTK::FiltersCore VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore
+  VTK::FiltersSources VTK::FiltersCore VTK::FiltersHybrid VTK::IOImage VTK::IOXML VTK::IOLegacy VTK::ImagingCore
   VTK::TestingRendering VTK::InteractionStyle VTK::RenderingUI)
 vtk_module_autoinit(TARGETS HybridVolumeRenderTests MODULES VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingUI)
