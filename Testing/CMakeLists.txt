@@ -286,6 +286,29 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       PASS_REGULAR_EXPRESSION "TestVectorArrays: ok" FAIL_REGULAR_EXPRESSION "ERR\\|")
   endforeach ()
 endif ()
+# Screenshots and animations saved at another resolution than the view's (ParaView renders
+# them in tiles through the camera's window centre) against direct renders at that size:
+# serial (2x, 3x, a non-integer ratio, a 2-frame animation) and on 2 ranks (the non-integer
+# ratio and the animation).
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+      set(_cases "2x,3x,noninteger,animation")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+      set(_cases "noninteger,animation")
+    endif ()
+    add_test(NAME HybridVolume.Representation.ScreenshotResolution.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestScreenshotResolution.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch"
+        "${CMAKE_CURRENT_BINARY_DIR}/screenshot-resolution-${_n}" ${_cases})
+    set_tests_properties(HybridVolume.Representation.ScreenshotResolution.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 400 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestScreenshotResolution: ok" FAIL_REGULAR_EXPRESSION "ERR\\|")
+  endforeach ()
+endif ()
 # The statistics in ParaView's timer log (every phase of every rank) and the one-line summary
 # from Python; serial and on 2 ranks.
 if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
