@@ -16,8 +16,12 @@
 //    shears the projection so that the focal plane stays put; each eye equals a plain camera
 //    moved sideways by distance x tan(EyeAngle / 2) with the window centre that keeps the
 //    focal plane fixed. The eyes differ from each other and from the mono picture.
-// 5. A camera the renderer cannot take (a model transform that scales) is refused with an
-//    error that says what it is, and nothing is drawn; the others give no message at all.
+// 5. A perspective view shear equals a plain camera with the eye moved and the window
+//    centre that keeps the shear's fixed plane in place; a horizontal view angle equals the
+//    vertical angle of the same half width.
+// 6. Cameras the renderer cannot take (a model transform that scales, a parallel projection
+//    with a view shear) are refused with an error that says what they are, and nothing is
+//    drawn; all the cameras above give no message at all.
 //
 // Tolerance 1/255. The rays of corresponding pixels are the same up to rounding (the views
 // come from other matrices: a tile's or a crop's narrower angle and shifted centre, a moved
@@ -433,8 +437,51 @@ int TestCameraProjections(int argc, char* argv[])
         "/255) and from the mono picture (at least " + std::to_string(fromMono) + "/255)");
   }
 
-  // 5. A model transform that scales: refused, with what it is.
+  // 5. A perspective view shear: VTK shears x by -dxdz (z + c d) (c d: the fixed plane's
+  // depth), which is the eye moved by dxdz c d along x (dydz c d along y) with the window
+  // centre that keeps that plane fixed. And a horizontal view angle: the vertical angle of
+  // the same half width.
   {
+    cam->DeepCopy(saved);
+    const double dxdz = 0.15, dydz = -0.1, centre = 0.8;
+    const double plane = centre * cam->GetDistance();
+    const double scaleY = std::tan(cam->GetViewAngle() * vtkMath::Pi() / 360.0);
+    const double scaleX = scaleY * W / H;
+    cam->SetViewShear(dxdz, dydz, centre);
+    const Image sheared = Render(win, W, H);
+    cam->DeepCopy(saved);
+    double right[3], up[3], pos[3], fp[3];
+    vtkMath::Cross(cam->GetDirectionOfProjection(), cam->GetViewUp(), right);
+    vtkMath::Normalize(right);
+    vtkMath::Cross(right, cam->GetDirectionOfProjection(), up);
+    vtkMath::Normalize(up);
+    cam->GetPosition(pos);
+    cam->GetFocalPoint(fp);
+    for (int i = 0; i < 3; ++i)
+    {
+      const double shift = plane * (dxdz * right[i] + dydz * up[i]);
+      pos[i] += shift;
+      fp[i] += shift;
+    }
+    cam->SetPosition(pos);
+    cam->SetFocalPoint(fp);
+    cam->SetWindowCenter(-dxdz / scaleX, -dydz / scaleY);
+    compare("view-shear", sheared, Render(win, W, H));
+
+    cam->DeepCopy(saved);
+    const Image vertical = Render(win, W, H);
+    cam->SetUseHorizontalViewAngle(1);
+    cam->SetViewAngle(2.0 * std::atan(scaleX) * 180.0 / vtkMath::Pi());
+    compare("horizontal-view-angle", Render(win, W, H), vertical);
+    long long over = 0, differing = 0;
+    const int moved = MaxDiff(sheared, vertical, over, differing);
+    check(moved > 8, "the shear moved the picture (max " + std::to_string(moved) + "/255)");
+  }
+
+  // 6. Cameras the renderer cannot take: refused, with what they are, nothing drawn.
+  {
+    check(messages->Errors == 0 && messages->Warnings == 0,
+      "no error or warning for any camera above: " + messages->Last);
     cam->DeepCopy(saved);
     vtkNew<vtkMatrix4x4> scaling;
     scaling->SetElement(0, 0, 2);
@@ -442,17 +489,26 @@ int TestCameraProjections(int argc, char* argv[])
     scaling->SetElement(2, 2, 2);
     cam->SetModelTransformMatrix(scaling);
     messages->Reset();
-    const Image refused = Render(win, W, H);
+    Image refused = Render(win, W, H);
     check(messages->Errors > 0 &&
         messages->Last.find("not a rotation and a translation") != std::string::npos &&
         messages->Last.find("lengths 2, 2, 2") != std::string::npos,
       "a scaling model transform is refused with what it is: " + messages->Last);
     check(Lit(refused, background) == 0, "nothing is drawn for it");
+
+    cam->DeepCopy(saved);
+    cam->SetParallelProjection(1);
+    cam->SetViewShear(0.2, 0, 1);
+    messages->Reset();
+    refused = Render(win, W, H);
+    check(messages->Errors > 0 && messages->Last.find("oblique") != std::string::npos,
+      "a parallel projection with a view shear is refused with what it is: " + messages->Last);
+    check(Lit(refused, background) == 0, "nothing is drawn for it");
+
     cam->DeepCopy(saved);
     messages->Reset();
-    Render(win, W, H);
-    check(messages->Errors == 0 && messages->Warnings == 0,
-      "no error or warning for the other cameras: " + messages->Last);
+    check(Lit(Render(win, W, H), background) > 0.2 && messages->Errors == 0,
+      "a plain camera renders again afterwards");
   }
   return check.Result();
 }
