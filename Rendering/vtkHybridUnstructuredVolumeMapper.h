@@ -33,9 +33,26 @@
  *
  * Scalars: point or cell data, chosen as usual with ScalarMode and SelectScalarArray; one
  * component, or of a multi-component array its magnitude or one component (VectorMode, as in
- * vtkSmartVolumeMapper). The camera's position, focal point, view up, view angle, parallel
- * projection/scale and clipping range are honoured (not window centre, view shear or
- * off-axis projection). The camera may be inside the mesh: rays start at the near plane.
+ * vtkSmartVolumeMapper).
+ *
+ * Camera: the view is built from the camera's matrices as VTK's OpenGL mappers take them
+ * (GetModelViewTransformMatrix, and GetProjectionTransformMatrix for the renderer's tiled
+ * aspect ratio, over the renderer's part of the current tile), so all the camera puts into
+ * them is honoured: position, focal point, view up, view angle (vertical or horizontal),
+ * parallel projection and scale, clipping range, window centre, the tiles of a large image
+ * (vtkRenderLargeImage, vtkWindowToImageFilter's scale, ParaView's screenshots and animations
+ * saved at another resolution than the view's), an off-axis projection (screen corners, eye
+ * position and separation, a turned screen), the left and right stereo eyes, a perspective
+ * view shear, an explicit projection matrix of these kinds, a rigid ModelTransformMatrix or
+ * UserViewTransform. A camera the renderer cannot take is refused with an error that says
+ * what it is, and nothing is drawn: a model-view that is not a rotation and a translation (a
+ * ModelTransformMatrix or UserViewTransform that scales or shears: scale the vtkVolume
+ * instead), a parallel projection with a view shear or in stereo (oblique: VTK shears it), a
+ * skewed projection, a degenerate camera. The camera may be inside the mesh: rays start at
+ * the near plane. A tile of a large image is sampled over the depth range of the cells it
+ * sees, so its samples lie at other depths than those of a direct render of the whole
+ * picture: the two differ as two Riemann sums of the same integrals (measured at 512 samples
+ * per ray: at most 2/255 on a few pixels; within 1/255 at 2048-8192).
  *
  * Threads: NumberOfThreads (0 = all). If the vtkSMPTools backend is the default Sequential
  * one and VTK_SMP_BACKEND_IN_USE is not set, the mapper runs its loops on the STDThread
@@ -56,7 +73,9 @@
  * (default) does so for small cells and sends large cells (with their vertices and scalars)
  * to the tile owners, who sample them in image order. Tiles are dealt by estimated work. The
  * scalar range of the transfer-function tables, the depth range and the clipping range are
- * reduced over the ranks so that every rank samples the same positions. Each rank draws its
+ * reduced over the ranks so that every rank samples the same positions (ranks whose clipping
+ * ranges differ, e.g. each reset to its own piece, all put the union into their projection's
+ * depth mapping; ParaView gives every rank the same range). Each rank draws its
  * own tiles; the whole image is collected on rank 0 (ImageCollection). Statistics then hold
  * every rank's phase times (the paper's Table 3) and the load imbalance (slowest busy time /
  * average busy time, waiting excluded).
