@@ -42,3 +42,25 @@ set_tests_properties(HybridVolume.TestThreads.UserBackend PROPERTIES LABELS vtk
 
 add_executable(HybridVolumeImageDiff HybridVolumeImageDiff.cxx)
 target_link_libraries(HybridVolumeImageDiff PRIVATE VTK::IOImage VTK::CommonDataModel)
+
+# Ranks whose clipping ranges differ (each reset to its own piece) render the picture of one
+# process with the union of the ranges (mpiexec -n 2).
+find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
+if (TARGET VTK::ParallelMPI AND MPIEXEC_EXECUTABLE)
+  add_executable(HybridVolumeParallelClippingRangeTest TestParallelClippingRange.cxx
+    HvrVTKTestUtilities.cxx)
+  target_include_directories(HybridVolumeParallelClippingRangeTest PRIVATE
+    "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(HybridVolumeParallelClippingRangeTest PRIVATE
+    HybridVolume::Rendering HybridVolume::Filters VTK::RenderingCore VTK::RenderingVolume
+    VTK::RenderingOpenGL2 VTK::IOImage VTK::ImagingCore VTK::ParallelMPI)
+  vtk_module_autoinit(TARGETS HybridVolumeParallelClippingRangeTest MODULES
+    VTK::RenderingOpenGL2)
+  add_test(NAME HybridVolume.MPI.ClippingRanges.2
+    COMMAND "${MPIEXEC_EXECUTABLE}" -n 2 --oversubscribe
+      $<TARGET_FILE:HybridVolumeParallelClippingRangeTest> -T "${_hvr_temp}")
+  set_tests_properties(HybridVolume.MPI.ClippingRanges.2 PROPERTIES LABELS "vtk;mpi"
+    TIMEOUT 300 RUN_SERIAL ON
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+    PASS_REGULAR_EXPRESSION "TestParallelClippingRange: ok")
+endif ()
