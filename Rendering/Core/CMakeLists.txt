@@ -4,6 +4,7 @@ set(_hvr_core_sources
   HvrAssess.cxx
   HvrCompositor.cxx
   HvrCostModel.cxx
+  HvrExactIntegral.cxx
   HvrFrame.cxx
   HvrParallel.cxx
   HvrPredicates.cxx
