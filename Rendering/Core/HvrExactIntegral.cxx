@@ -1353,37 +1353,80 @@ constexpr double kDawsonSeries[] = { 1.0,
   -7.820028459863341e-07 };
 // ---- end of generated tables ----
 
-/// Horner's rule, unrolled by the compiler (constant trip count).
+/// Estrin's scheme: c[0] + c[1] x + ... + c[N-1] x^(N-1) as a tree of depth log2(N) instead of
+/// Horner's chain of N - 1 dependent multiply-adds (the same operation count plus the powers
+/// of x; the terms are bounded by |x| <= 1/2 and decaying coefficients, so the rounding is
+/// that of Horner's rule).
+template<std::size_t N>
+inline double Estrin(const double* c, double x)
+{
+  if constexpr (N == 1)
+  {
+    return c[0];
+  }
+  else if constexpr (N == 2)
+  {
+    return c[0] + c[1] * x;
+  }
+  else
+  {
+    double q[(N + 1) / 2];
+    for (std::size_t i = 0; i < N / 2; ++i)
+    {
+      q[i] = c[2 * i] + c[2 * i + 1] * x;
+    }
+    if constexpr (N % 2 == 1)
+    {
+      q[N / 2] = c[N - 1];
+    }
+    return Estrin<(N + 1) / 2>(q, x * x);
+  }
+}
+
+/// The polynomial c[0] + c[1] x + ... with its first two steps by Horner's rule (each rounding
+/// of the leading terms happens once, as in Horner's rule: ~1 ulp) and the rest, scaled by
+/// x^2, by Estrin's scheme (short dependency chains).
 template<std::size_t N>
 inline double Poly(const double (&c)[N], double x)
 {
-  double r = c[N - 1];
-  for (std::size_t i = N - 1; i-- > 0;)
+  if constexpr (N <= 3)
   {
-    r = r * x + c[i];
+    double r = c[N - 1];
+    for (std::size_t i = N - 1; i-- > 0;)
+    {
+      r = r * x + c[i];
+    }
+    return r;
   }
-  return r;
+  else
+  {
+    return c[0] + x * (c[1] + x * Estrin<N - 2>(c + 2, x));
+  }
 }
 
 constexpr double kThinLimit = 1.0 / 32; // m below: the thin series
 constexpr double kModLimit = 0.5;       // m below: the moderate series; above: closed forms
+constexpr double kUnderflow = 745.2;    // m above: exp(-m) rounds to 0
 constexpr double kAsymptotic = 12;      // erfcx and D: tables below, asymptotic series above
 constexpr double kSqrtPi = 1.7724538509055160273;
 constexpr double kInvSqrtPi = 0.56418958354775628695;
-constexpr double kSqrt2 = 1.4142135623730950488;
 
-/// sum_{n=0}^{10} s^n (2n-1)!! z^n for z = 1 / (2 x^2): s = -1 for erfcx, +1 for D.
+/// sum_{n=0}^{10} (2n-1)!! (Sign z)^n, z = 1 / (2 x^2): Sign = -1 for erfcx, +1 for D.
 template<int Sign>
 inline double AsymptoticSum(double z)
 {
-  // (2n-1)!! for n = 0..10
-  constexpr double df[] = { 1, 1, 3, 15, 105, 945, 10395, 135135, 2027025, 34459425, 654729075 };
-  double r = df[10];
-  for (int n = 9; n >= 0; --n)
-  {
-    r = r * (Sign * z) + df[n];
-  }
-  return r;
+  constexpr double df[] = { 1,
+    Sign * 1.0,
+    3,
+    Sign * 15.0,
+    105,
+    Sign * 945.0,
+    10395,
+    Sign * 135135.0,
+    2027025,
+    Sign * 34459425.0,
+    654729075 };
+  return Poly(df, z);
 }
 
 } // namespace
@@ -1424,19 +1467,19 @@ PieceWeights ComputePieceWeights(double a, double b)
   const double e = 0.5 * (b - a);
   if (m < kThinLimit)
   {
+    // Thin: everything a polynomial (h = exp(-m/2), s = 2 sinh(m/2), Ge in e and m^2).
     const double mu = m * m;
     const double h = Poly(kThinH, m);
     const double s = m * Poly(kThinS, mu);
-    const double ge = Poly(kThinG0, mu) +
-      e *
-        (Poly(kThinG1, mu) +
-          e *
-            (Poly(kThinG2, mu) +
-              e *
-                (Poly(kThinG3, mu) +
-                  e *
-                    (Poly(kThinG4, mu) +
-                      e * (Poly(kThinG5, mu) + e * (kThinG6[0] + e * kThinG7[0]))))));
+    const double rows[] = { Poly(kThinG0, mu),
+      Poly(kThinG1, mu),
+      Poly(kThinG2, mu),
+      Poly(kThinG3, mu),
+      Poly(kThinG4, mu),
+      Poly(kThinG5, mu),
+      kThinG6[0],
+      kThinG7[0] };
+    const double ge = Poly(rows, e);
     w.Transmittance = h * h;
     w.Opacity = h * s;
     w.Back = h * (0.5 * s + ge);
@@ -1444,33 +1487,36 @@ PieceWeights ComputePieceWeights(double a, double b)
   }
   if (m < kModLimit)
   {
+    // Moderate: the same with more terms, and h from the library.
     const double mu = m * m;
     const double h = std::exp(-0.5 * m);
     const double s = m * Poly(kModS, mu);
-    double ge = kModG11[0];
-    ge = ge * e + kModG10[0];
-    ge = ge * e + Poly(kModG9, mu);
-    ge = ge * e + Poly(kModG8, mu);
-    ge = ge * e + Poly(kModG7, mu);
-    ge = ge * e + Poly(kModG6, mu);
-    ge = ge * e + Poly(kModG5, mu);
-    ge = ge * e + Poly(kModG4, mu);
-    ge = ge * e + Poly(kModG3, mu);
-    ge = ge * e + Poly(kModG2, mu);
-    ge = ge * e + Poly(kModG1, mu);
-    ge = ge * e + Poly(kModG0, mu);
+    const double rows[] = { Poly(kModG0, mu),
+      Poly(kModG1, mu),
+      Poly(kModG2, mu),
+      Poly(kModG3, mu),
+      Poly(kModG4, mu),
+      Poly(kModG5, mu),
+      Poly(kModG6, mu),
+      Poly(kModG7, mu),
+      Poly(kModG8, mu),
+      Poly(kModG9, mu),
+      kModG10[0],
+      kModG11[0] };
+    const double ge = Poly(rows, e);
     w.Transmittance = h * h;
     w.Opacity = h * s;
     w.Back = h * (0.5 * s + ge);
     return w;
   }
-  // a + b = sum + err exactly (Knuth's TwoSum): without the correction T would carry the
-  // rounding of a + b, a relative error of up to m 2^-53.
-  const double bv = sum - a;
-  const double err = (a - (sum - bv)) + (b - bv);
-  double t = std::exp(-m);
-  if (t > 0) // (sum is finite)
+  // Closed forms. a + b = sum + err exactly (Knuth's TwoSum): without the correction T would
+  // carry the rounding of a + b, a relative error of up to m 2^-53.
+  double t = 0;
+  if (m < kUnderflow) // (so sum is finite)
   {
+    const double bv = sum - a;
+    const double err = (a - (sum - bv)) + (b - bv);
+    t = std::exp(-m);
     t -= 0.5 * err * t; // exp(-m - err/2) = t (1 - err/2) + O(err^2)
   }
   w.Transmittance = t;
@@ -1479,8 +1525,16 @@ PieceWeights ComputePieceWeights(double a, double b)
   if (e != 0)
   {
     const double ir = 0.5 / std::sqrt(std::fabs(e)); // 1 / sqrt(2 |b - a|)
-    psi = e > 0 ? kSqrtPi * ir * (Erfcx(a * ir) - t * Erfcx(b * ir))
-                : 2 * ir * (Dawson(a * ir) - t * Dawson(b * ir));
+    if (e > 0)
+    {
+      const double back = t > 0 ? t * Erfcx(b * ir) : 0;
+      psi = kSqrtPi * ir * (Erfcx(a * ir) - back);
+    }
+    else
+    {
+      const double back = t > 0 ? t * Dawson(b * ir) : 0;
+      psi = 2 * ir * (Dawson(a * ir) - back);
+    }
   }
   else
   {

@@ -614,21 +614,23 @@ TEST(ExactIntegral, SplitPiecesCompositeToTheWhole)
 
 TEST(ExactIntegral, MicroBenchmark)
 {
-  // Measured, not asserted: ns per ComputePieceWeights call and per IntegratePiece call
-  // (throughput over 4096 pieces of each kind, repeated).
+  // Measured, not asserted: ns per call of ComputePieceWeights and of IntegratePiece, as
+  // throughput over 4096 pieces of each kind; the minimum and the median of 21 trials (the
+  // machine may be shared: the minimum is the undisturbed cost).
   struct Kind
   {
     const char* Name;
     double MLo, MHi, TLo, THi;
   };
-  const Kind kinds[] = { { "thin        m in [1e-4, 1/32)", 1e-4, 1.0 / 32, -1, 1 },
-    { "moderate    m in [1/32, 1/2) ", 1.0 / 32, 0.5, -1, 1 },
-    { "closed form m in [1/2, 20)   ", 0.5, 20, -1, 1 },
-    { "nearly const m in [1/2, 20)  ", 0.5, 20, -1e-6, 1e-6 },
-    { "opaque      m in [100, 1e4)  ", 100, 1e4, -1, 1 } };
+  const Kind kinds[] = { { "thin          m in [1e-4, 1/32)", 1e-4, 1.0 / 32, -1, 1 },
+    { "moderate      m in [1/32, 1/2) ", 1.0 / 32, 0.5, -1, 1 },
+    { "closed form   m in [1/2, 20)   ", 0.5, 20, -1, 1 },
+    { "nearly const. m in [1/2, 20)   ", 0.5, 20, -1e-6, 1e-6 },
+    { "opaque        m in [100, 1e4)  ", 100, 1e4, -1, 1 } };
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0, 1);
-  constexpr int n = 4096;
+  constexpr int n = 4096, reps = 4, trials = 21;
+  double sink = 0;
   for (const Kind& k : kinds)
   {
     std::vector<double> a(n), b(n);
@@ -639,32 +641,41 @@ TEST(ExactIntegral, MicroBenchmark)
       a[i] = m * (1 - t);
       b[i] = m * (1 + t);
     }
-    const int reps = 100;
-    double sink = 0;
-    auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < reps; ++r)
+    std::vector<double> tw, tp;
+    for (int trial = 0; trial < trials; ++trial)
     {
-      for (int i = 0; i < n; ++i)
+      auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < reps; ++r)
       {
-        const hvr::PieceWeights w = hvr::ComputePieceWeights(a[i], b[i]);
-        sink += w.Back + w.Opacity;
+        for (int i = 0; i < n; ++i)
+        {
+          const hvr::PieceWeights w = hvr::ComputePieceWeights(a[i], b[i]);
+          sink += w.Back + w.Opacity;
+        }
       }
-    }
-    auto t1 = std::chrono::steady_clock::now();
-    for (int r = 0; r < reps; ++r)
-    {
-      for (int i = 0; i < n; ++i)
+      auto t1 = std::chrono::steady_clock::now();
+      for (int r = 0; r < reps; ++r)
       {
-        const hvr::PieceIntegral p = hvr::IntegratePiece(a[i], b[i], kColor0, kColor1);
-        sink += p.Color[0] + p.Color[1] + p.Color[2];
+        for (int i = 0; i < n; ++i)
+        {
+          const hvr::PieceIntegral p = hvr::IntegratePiece(a[i], b[i], kColor0, kColor1);
+          sink += p.Color[0] + p.Color[1] + p.Color[2];
+        }
       }
+      auto t2 = std::chrono::steady_clock::now();
+      const double per = 1e9 / (double(n) * reps);
+      tw.push_back(std::chrono::duration<double>(t1 - t0).count() * per);
+      tp.push_back(std::chrono::duration<double>(t2 - t1).count() * per);
     }
-    auto t2 = std::chrono::steady_clock::now();
-    const double per = 1e9 / (double(n) * reps);
-    std::printf("%s: %6.1f ns per ComputePieceWeights, %6.1f ns per IntegratePiece%s\n",
+    std::sort(tw.begin(), tw.end());
+    std::sort(tp.begin(), tp.end());
+    std::printf("%s: ComputePieceWeights %5.1f ns (median %5.1f), IntegratePiece %5.1f ns "
+                "(median %5.1f)\n",
       k.Name,
-      std::chrono::duration<double>(t1 - t0).count() * per,
-      std::chrono::duration<double>(t2 - t1).count() * per,
-      sink > 0 ? "" : " ");
+      tw[0],
+      tw[trials / 2],
+      tp[0],
+      tp[trials / 2]);
   }
+  EXPECT_TRUE(std::isfinite(sink));
 }
