@@ -1433,6 +1433,10 @@ inline double AsymptoticSum(double z)
 
 double Erfcx(double x)
 {
+  if (x < 0)
+  {
+    return 2 * std::exp(x * x) - Erfcx(-x); // erfc(-x) = 2 - erfc(x)
+  }
   if (x < kAsymptotic)
   {
     const double x4 = 4 * x;
@@ -1445,6 +1449,10 @@ double Erfcx(double x)
 
 double Dawson(double x)
 {
+  if (x < 0)
+  {
+    return -Dawson(-x);
+  }
   if (x < 0.25)
   {
     return x * Poly(kDawsonSeries, x * x);
@@ -1461,6 +1469,8 @@ double Dawson(double x)
 
 PieceWeights ComputePieceWeights(double a, double b)
 {
+  a = a > 0 ? a : 0; // negative (and NaN) depths count as 0: no table is read out of range
+  b = b > 0 ? b : 0;
   PieceWeights w;
   const double sum = a + b;
   const double m = 0.5 * sum;

@@ -368,6 +368,14 @@ TEST(ExactIntegral, ErfcxAndDawsonMatchTheirIntegrals)
     worstE,
     worstD,
     xs.size());
+  // Negative arguments (not used by the piece integral): D is odd, erfcx(-x) = 2 e^(x^2) -
+  // erfcx(x).
+  for (double x : { 0.1, 0.7, 3.0, 20.0 })
+  {
+    EXPECT_EQ(hvr::Dawson(-x), -hvr::Dawson(x));
+    const LD ref = std::exp(static_cast<LD>(x) * x) * std::erfc(-static_cast<LD>(x));
+    EXPECT_LE(RelErr(hvr::Erfcx(-x), ref), 1e-15) << x;
+  }
 }
 
 TEST(ExactIntegral, GridOfOpticalDepths)
@@ -458,6 +466,25 @@ TEST(ExactIntegral, ZeroOpacity)
     EXPECT_EQ(wt.Transmittance, 1.0) << a;
     EXPECT_GE(wt.Back, 0.0) << a;
     EXPECT_LE(wt.Back, wt.Opacity) << a;
+  }
+}
+
+TEST(ExactIntegral, NegativeDepthsCountAsZero)
+{
+  // A transfer function's rounding may hand in -0 or -1e-17: no table is read out of range.
+  for (double b : { 0.0, 1e-3, 0.3, 7.0, 1e4 })
+  {
+    for (double neg : { -0.0, -1e-17, -1.0 })
+    {
+      const hvr::PieceWeights w = hvr::ComputePieceWeights(neg, b);
+      const hvr::PieceWeights z = hvr::ComputePieceWeights(0, b);
+      EXPECT_EQ(w.Transmittance, z.Transmittance);
+      EXPECT_EQ(w.Opacity, z.Opacity);
+      EXPECT_EQ(w.Back, z.Back);
+      const hvr::PieceWeights w2 = hvr::ComputePieceWeights(b, neg);
+      const hvr::PieceWeights z2 = hvr::ComputePieceWeights(b, 0);
+      EXPECT_EQ(w2.Back, z2.Back);
+    }
   }
 }
 
