@@ -3,17 +3,20 @@
 
     python3 scripts/gen_exact_integral_tables.py > /tmp/tables.inc
 
-and paste the output between the "generated" markers of HvrExactIntegral.cxx. Everything it
-prints is derived here from first principles (exact rationals for the series, 50-digit
-mpmath for the special functions), and it checks what it prints:
+and paste the output over the "generated" block of HvrExactIntegral.cxx, then
+`clang-format -i` it (the committed tables are exactly that: regenerating reproduces the
+file). Everything it prints is derived here from first principles (exact rationals for the
+series, 50-digit mpmath for the special functions), and it checks what it prints:
 
 1. The thin and moderate series (HvrExactIntegral.h, "Series"): with m = (a + b) / 2,
    e = (b - a) / 2 and s = 1/2 + y,
        W1 = exp(-m/2) G(m, e),
        G(m, e) = int_{-1/2}^{1/2} (1/2 + y)(m + 2 e y) exp(-m y + e (1/4 - y^2)) dy,
-   expanded as sum_{p,q} g_pq m^p e^q (exact rationals: odd powers of y integrate to zero),
-   truncated for m < M so that the dropped terms add up to less than 2^-57 W1. Also the
-   odd series of 2 sinh(m/2) and the Taylor polynomial of exp(-m/2) for the thin range.
+   expanded as sum_{p,q} g_pq m^p e^q (exact rationals: odd powers of y integrate to zero).
+   The odd part in m is sinh(m/2) whatever e (asserted), so what is tabulated is the even
+   part Ge = sum_q e^q P_q(m^2), truncated for m < M so that the dropped terms add up to
+   less than 2^-57 W1, and the truncated W1 is checked against quadrature. Also the odd
+   series of 2 sinh(m/2) and the Taylor polynomial of exp(-m/2) for the thin range.
 2. Piecewise polynomials for erfcx(x) = exp(x^2) erfc(x) and Dawson's
    D(x) = exp(-x^2) int_0^x exp(t^2) dt on [0, 12): intervals of width 1/4, on each a
    polynomial in t = 4 x - (k + 1/2) in [-1/2, 1/2] (Chebyshev interpolation at 50 digits,

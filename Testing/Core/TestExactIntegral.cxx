@@ -300,6 +300,8 @@ void CheckPiece(double a, double b, ErrorTable& table)
   EXPECT_LE(errs[5], kTolW);
   EXPECT_EQ(p.Transmittance, w.Transmittance);
   EXPECT_EQ(p.Opacity, w.Opacity);
+  // W1 <= 2 W0 (HvrExactIntegral.h): the colour's one subtraction loses at most a factor 3.
+  EXPECT_LE(ref.Back, 2 * ref.Front * (1 + 1e-15L));
 }
 
 const std::vector<double>
