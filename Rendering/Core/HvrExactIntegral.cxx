@@ -1355,8 +1355,7 @@ constexpr double kDawsonSeries[] = { 1.0,
 
 /// Estrin's scheme: c[0] + c[1] x + ... + c[N-1] x^(N-1) as a tree of depth log2(N) instead of
 /// Horner's chain of N - 1 dependent multiply-adds (the same operation count plus the powers
-/// of x; the terms are bounded by |x| <= 1/2 and decaying coefficients, so the rounding is
-/// that of Horner's rule).
+/// of x). Its leading terms are rounded once per level, so Poly keeps Horner's rule for them.
 template<std::size_t N>
 inline double Estrin(const double* c, double x)
 {
