@@ -101,9 +101,15 @@ std::string SummaryTable(const nlohmann::ordered_json& j)
     j["samples_per_ray"].get<int>(),
     j["partials"].get<long long>(),
     j["peak_sample_bytes"].get<double>() / 1048576.0);
-  return o + line;
+  o += line;
+  if (j.value("aborted", false))
+  {
+    o += "aborted by the render window's abort check: nothing drawn\n";
+  }
+  return o;
 }
-// One line: time, cells, samples, ranks and load imbalance of the frame.
+// One line: time, cells, samples, ranks and load imbalance of the frame, and whether it was
+// aborted.
 std::string SummaryLine(const nlohmann::ordered_json& j)
 {
   const auto& c = j["cells"];
@@ -123,7 +129,7 @@ std::string SummaryLine(const nlohmann::ordered_json& j)
     ranks,
     ranks > 1 ? "ranks" : "rank",
     j["load_imbalance"].get<double>());
-  return line;
+  return std::string(line) + (j.value("aborted", false) ? ", aborted" : "");
 }
 } // namespace
 
@@ -253,6 +259,11 @@ vtkIdType vtkHybridUnstructuredVolumeMapper::GetLastNumberOfPartials()
   return static_cast<vtkIdType>(this->Internal->Result.Stats.Totals().Sampling.Partials);
 }
 
+bool vtkHybridUnstructuredVolumeMapper::GetLastFrameAborted()
+{
+  return !this->Internal->JSON.empty() && this->Internal->Result.Aborted;
+}
+
 void vtkHybridUnstructuredVolumeMapper::GetLastImage(vtkFloatArray* out)
 {
   if (!out)
@@ -310,12 +321,32 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   FrameSetup setup;
-  if (!this->SetUpFrame(ren, vol, parallel, setup) || !this->RunFrame(setup, parallel))
+  if (!this->SetUpFrame(ren, vol, parallel, setup))
   {
     return;
   }
-  this->DrawImage(ren, setup.Width, setup.Height);
-  this->ReportFrame(tStart);
+  // Progress and abort as VTK's unstructured-grid volume mappers do them: ProgressEvent
+  // (UpdateProgress) from 0 as the frame starts to 1 once it is over, drawn or not, and the
+  // render window's CheckAbortStatus() (which fires AbortCheckEvent) between chunks of work.
+  // The core asks both on this thread; it reports 1 itself before the image is drawn, which
+  // is left to the end of Render. An abort on any rank stops the frame on every rank.
+  vtkRenderWindow* window = ren->GetRenderWindow();
+  setup.Options.Progress = [this](double f)
+  {
+    if (f < 1.0)
+    {
+      this->UpdateProgress(f);
+    }
+  };
+  setup.Options.Abort = [window]() { return window && window->CheckAbortStatus() != 0; };
+  this->UpdateProgress(0.0);
+  if (this->RunFrame(setup, parallel))
+  {
+    // An aborted frame has no image: nothing is drawn, and it is reported as aborted.
+    this->DrawImage(ren, setup.Width, setup.Height);
+    this->ReportFrame(tStart);
+  }
+  this->UpdateProgress(1.0);
 }
 
 bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
@@ -495,6 +526,7 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
   frame["threads"] = in.Threads;
   frame["smp_backend"] = in.Backend;
   frame["exchange"] = in.Exchange;
+  frame["aborted"] = in.Result.Aborted;
   in.JSON = frame.dump(2) + "\n";
   in.Table = SummaryTable(frame);
   in.ParallelTable = hvr::StatisticsTable(in.Result.Stats);

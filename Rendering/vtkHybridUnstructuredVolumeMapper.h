@@ -49,6 +49,20 @@
  * "Hybrid Volume: assess" and so on with the phase's seconds, then
  * "Hybrid Volume: summary: ..." (the summary line). Every rank logs its own phases.
  *
+ * Progress and abort, as VTK's unstructured-grid volume mappers (ray cast, ZSweep) do them:
+ * every frame invokes vtkCommand::ProgressEvent (vtkAlgorithm::UpdateProgress, call data a
+ * double*): 0 when the frame starts, this rank's share of the work as it goes (between waves
+ * of screen tiles while sampling, and at the frame's steps), and 1 once the frame is over
+ * (drawn, aborted or failed). There is no StartEvent/EndEvent (on an algorithm those frame a
+ * pipeline execution, not a render). Between the same waves the mapper asks the render
+ * window's CheckAbortStatus(), which invokes vtkCommand::AbortCheckEvent (VTK limits it to
+ * five times a second); an observer that calls SetAbortRender(1) stops the frame: nothing is
+ * drawn, it is not an error, and the statistics say "aborted": true. The next render starts
+ * afresh (vtkRenderWindow::Render resets AbortRender). In parallel an abort on one rank stops
+ * the frame on every rank: the ranks agree after each sampling step, so every rank makes the
+ * same collective calls and none waits for another; ranks that did not abort finish the
+ * sampling step they are in first. Nothing is to be set for either; see GetLastFrameAborted.
+ *
  * Parallel rendering: with a controller of more than one process, Render() is collective
  * (every rank must call it for the same frame, with the same camera and viewport size). Each
  * rank's input is its own piece; nothing is redistributed. Mode ObjectOrder samples every
@@ -181,8 +195,10 @@ public:
    * terminated_rays, peak_sample_bytes, image [W, H], samples_per_ray, depth_range, mode,
    * ranks, load_imbalance, bytes_sent, threshold, per_rank [...] (every rank's steps and
    * counters, the paper's Table 3), threads, smp_backend, exchange ("mpi" or "pairwise": how
-   * the ranks' messages travelled, see ExchangeThroughMPI; "none" on one process). Counts are
-   * sums over the ranks.
+   * the ranks' messages travelled, see ExchangeThroughMPI; "none" on one process), aborted
+   * (true when the render window's abort check stopped the frame: then nothing was drawn, and
+   * the phases and counts are those of the work done until then). Counts are sums over the
+   * ranks.
    */
   const char* GetLastFrameStatistics();
 
@@ -193,9 +209,21 @@ public:
   vtkIdType GetLastNumberOfPartials();
   ///@}
 
+  ///@{
+  /**
+   * Whether the last render was stopped by the render window's abort check
+   * (vtkRenderWindow::CheckAbortStatus, asked between waves of screen tiles while sampling; in
+   * parallel, on any rank). Such a frame draws nothing and is not an error; GetLastImage is
+   * then empty. Default (before any render, and after a frame that ran to its end): false.
+   * Progress (ProgressEvent, 0 to 1) is reported by every render; neither needs a setting.
+   */
+  bool GetLastFrameAborted();
+  ///@}
+
   /**
    * Copies the last rendered image (before blending into the window): premultiplied RGBA
-   * floats, 4 components, W x H tuples, row 0 at the bottom of the viewport.
+   * floats, 4 components, W x H tuples, row 0 at the bottom of the viewport. Empty after an
+   * aborted frame.
    */
   void GetLastImage(vtkFloatArray* out);
 
@@ -206,7 +234,8 @@ public:
 
   /**
    * One line on the last render: seconds, tetrahedra (and how many were sampled), samples,
-   * image size, ranks and load imbalance. Empty before the first render.
+   * image size, ranks and load imbalance, then ", aborted" if it was. Empty before the first
+   * render.
    */
   const char* GetLastFrameSummary();
 

@@ -7,7 +7,8 @@ set(_hvr_vtk_tests
   TestOpaqueGeometry
   TestBadInput
   TestVTKIntegratorConventions
-  TestThreads)
+  TestThreads
+  TestProgressAndAbort)
 set(_hvr_test_sources)
 foreach (_t IN LISTS _hvr_vtk_tests)
   list(APPEND _hvr_test_sources ${_t}.cxx)
