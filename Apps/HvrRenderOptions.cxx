@@ -88,7 +88,8 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--mode",
   "--threshold",
   "--split",
-  "--exchange" };
+  "--exchange",
+  "--test-abort-rank" };
 
 [[noreturn]] void Bad(const std::string& message)
 {
@@ -205,6 +206,10 @@ void CheckCombinations(const std::map<std::string, std::string>& opt)
   if (has("--component") && has("--mapper") && opt.at("--mapper") != "hybrid")
   {
     Bad("--component works with --mapper hybrid only");
+  }
+  if (has("--test-abort-rank") && has("--mapper") && opt.at("--mapper") != "hybrid")
+  {
+    Bad("--test-abort-rank works with --mapper hybrid only");
   }
 }
 
@@ -390,6 +395,11 @@ void ParseParallel(const std::map<std::string, std::string>& opt, RenderOptions&
     {
       Bad("--exchange: expected mpi or pairwise, got '" + o.Exchange + "'");
     }
+  }
+  if (opt.count("--test-abort-rank"))
+  {
+    o.TestAbortRank =
+      static_cast<int>(ParseInt("--test-abort-rank", opt.at("--test-abort-rank"), 0, 1000000));
   }
 }
 

@@ -62,6 +62,10 @@ struct RenderOptions
   bool ThresholdGiven = false;
   hvr::Split SplitMode = hvr::Split::Spatial;
   std::string Exchange = "mpi"; ///< "mpi" or "pairwise" (the mapper's ExchangeThroughMPI)
+  /// Hidden test flag --test-abort-rank R (not in --help): on rank R, an AbortCheckEvent
+  /// observer aborts the first frame once the mapper has reported progress, and every rank
+  /// prints one line per frame (aborted or complete, its own samples, its seconds).
+  int TestAbortRank = -1;
 
   // Output.
   std::string Output;

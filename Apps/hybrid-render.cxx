@@ -6,8 +6,10 @@
 // tables and the statistics JSON.
 #include "vtkHybridUnstructuredVolumeMapper.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDummyController.h"
 #include "vtkEnzoLikeSource.h"
@@ -389,23 +391,82 @@ void BuildScene(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
 
 // ---- Running and the outputs.
 
+using JSON = nlohmann::ordered_json; // keeps the mapper's order of members
+
+/// --test-abort-rank: the first frame is aborted on one rank, as a VTK application's
+/// AbortCheckEvent observer would, once the mapper has reported progress.
+struct TestAbort
+{
+  bool Progressed = false;
+  bool Armed = true;
+  static void OnProgress(vtkObject*, unsigned long, void* self, void* progress)
+  {
+    static_cast<TestAbort*>(self)->Progressed = *static_cast<double*>(progress) > 0;
+  }
+  static void OnAbortCheck(vtkObject* window, unsigned long, void* self, void*)
+  {
+    TestAbort& t = *static_cast<TestAbort*>(self);
+    if (t.Armed && t.Progressed)
+    {
+      static_cast<vtkRenderWindow*>(window)->SetAbortRender(1);
+    }
+  }
+};
+
+/// --test-abort-rank: one line per rank and frame.
+void ReportTestFrame(Scene& scene, int frame)
+{
+  const std::string text = scene.Hybrid->GetLastFrameStatistics();
+  if (text.empty())
+  {
+    std::printf("hybrid-render: frame %d, rank %d of %d: failed\n", frame, Rank(), Ranks());
+    return;
+  }
+  const JSON stats = JSON::parse(text);
+  const JSON& mine = stats["per_rank"][static_cast<size_t>(Rank())];
+  std::printf("hybrid-render: frame %d, rank %d of %d: %s, %lld samples on this rank, %.4f s\n",
+    frame,
+    Rank(),
+    Ranks(),
+    stats.value("aborted", false) ? "aborted" : "complete",
+    mine["samples"].get<long long>(),
+    stats["total_seconds"].get<double>());
+  std::fflush(stdout);
+}
+
 /// Renders the frames; returns the window render time of the last one.
 double RenderFrames(const RenderOptions& opt, Scene& scene)
 {
   // Every rank reports the bounds of the whole mesh, so that VTK's frustum culling makes the
   // same decision everywhere (a rank skipping a collective render would hang the others).
   scene.Hybrid->UpdateGlobalBounds();
+  TestAbort abort;
+  if (opt.TestAbortRank == Rank())
+  {
+    vtkNew<vtkCallbackCommand> progress, check;
+    progress->SetCallback(&TestAbort::OnProgress);
+    progress->SetClientData(&abort);
+    check->SetCallback(&TestAbort::OnAbortCheck);
+    check->SetClientData(&abort);
+    scene.Hybrid->AddObserver(vtkCommand::ProgressEvent, progress);
+    scene.Window->AddObserver(vtkCommand::AbortCheckEvent, check);
+  }
   double seconds = 0;
   for (int f = 0; f < opt.Frames; ++f)
   {
     const double t0 = Now();
     scene.Window->Render();
     seconds = Now() - t0;
+    abort.Armed = false;
+    if (opt.TestAbortRank >= 0)
+    {
+      ReportTestFrame(scene, f + 1);
+    }
   }
+  scene.Hybrid->RemoveObservers(vtkCommand::ProgressEvent);
+  scene.Window->RemoveObservers(vtkCommand::AbortCheckEvent);
   return seconds;
 }
-
-using JSON = nlohmann::ordered_json; // keeps the mapper's order of members
 
 /// The mapper's statistics of the last frame as they are (whatever its phases are called).
 JSON FrameStatistics(const RenderOptions& opt, Scene& scene)

@@ -238,6 +238,20 @@ if (MPIEXEC_EXECUTABLE)
     set_tests_properties(HybridVolume.MPI.SameImage.${_name} PROPERTIES LABELS mpi TIMEOUT 900
       RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
   endforeach ()
+  # An abort on one rank (root or not) stops the frame on every rank without a hang, and the
+  # next frame is whole (hybrid-render's hidden --test-abort-rank).
+  foreach (_case "2|0" "3|1")
+    string(REPLACE "|" ";" _parts "${_case}")
+    list(GET _parts 0 _n)
+    list(GET _parts 1 _r)
+    add_test(NAME HybridVolume.MPI.AbortOnOneRank.${_n}.${_r}
+      COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+        -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
+        -DR=${_r} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/abort-${_n}-${_r}
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIAbort.cmake")
+    set_tests_properties(HybridVolume.MPI.AbortOnOneRank.${_n}.${_r} PROPERTIES
+      LABELS "mpi;cli" TIMEOUT 300 RUN_SERIAL ON)
+  endforeach ()
 endif ()
 
 # ---- The "Hybrid Volume" representation in pvbatch: serial (with baselines), then 2 and 4
