@@ -9,10 +9,108 @@
 #endif
 
 #include <algorithm>
+#include <vector>
+
+#if HVR_USE_MPI
+namespace
+{
+const int NoticeValue = 1; // the notices' message: static, so that it outlives any send
+}
+#endif
+
+struct HvrControllerCommunicator::Notices
+{
+  bool Sent = false;    ///< this rank told the others
+  bool Arrived = false; ///< another rank's notice is waiting
+#if HVR_USE_MPI
+  vtkMPICommunicator* MPI = nullptr;
+  std::vector<vtkMPICommunicator::Request> Requests;
+#endif
+};
 
 HvrControllerCommunicator::HvrControllerCommunicator(vtkMultiProcessController* controller)
   : C(controller)
+  , Abort(new Notices)
 {
+#if HVR_USE_MPI
+  // No controller (a serial program without a global one): the communicator is not used.
+  this->Abort->MPI =
+    controller ? vtkMPICommunicator::SafeDownCast(controller->GetCommunicator()) : nullptr;
+#endif
+}
+
+HvrControllerCommunicator::~HvrControllerCommunicator() = default;
+
+void HvrControllerCommunicator::NotifyAbort()
+{
+#if HVR_USE_MPI
+  Notices& a = *this->Abort;
+  if (!a.MPI || a.Sent)
+  {
+    return;
+  }
+  a.Sent = true;
+  const int n = this->Size(), me = this->Rank();
+  a.Requests.resize(static_cast<size_t>(std::max(0, n - 1)));
+  size_t k = 0;
+  for (int d = 0; d < n; ++d)
+  {
+    if (d != me)
+    {
+      a.MPI->NoBlockSend(&NoticeValue, 1, d, NoticeTag, a.Requests[k++]);
+    }
+  }
+#endif
+}
+
+bool HvrControllerCommunicator::AbortNotified()
+{
+#if HVR_USE_MPI
+  Notices& a = *this->Abort;
+  const int n = this->Size(), me = this->Rank();
+  for (int s = 0; a.MPI && !a.Arrived && s < n; ++s)
+  {
+    int flag = 0, from = -1;
+    if (s != me && a.MPI->Iprobe(s, NoticeTag, &flag, &from) && flag)
+    {
+      a.Arrived = true;
+    }
+  }
+  return a.Arrived;
+#else
+  return false;
+#endif
+}
+
+void HvrControllerCommunicator::FinishAbortNotices()
+{
+#if HVR_USE_MPI
+  Notices& a = *this->Abort;
+  if (!a.MPI)
+  {
+    return;
+  }
+  // Who sent, so that every notice is received exactly once (they may still be on the way).
+  const int n = this->Size(), me = this->Rank();
+  std::vector<int> sent(n, 0), all(n, 0);
+  sent[me] = a.Sent ? 1 : 0;
+  this->C->AllReduce(sent.data(), all.data(), n, vtkCommunicator::MAX_OP);
+  for (int s = 0; s < n; ++s)
+  {
+    if (s != me && all[s])
+    {
+      int value = 0;
+      this->C->Receive(&value, 1, s, NoticeTag);
+    }
+  }
+  if (!a.Requests.empty())
+  {
+    a.MPI->WaitAll(static_cast<int>(a.Requests.size()), a.Requests.data());
+  }
+  a.Requests.clear();
+  a.Sent = false;
+  a.Arrived = false;
+#endif
 }
 
 bool HvrControllerCommunicator::UsesMPI() const

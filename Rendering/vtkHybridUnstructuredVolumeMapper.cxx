@@ -460,7 +460,31 @@ bool vtkHybridUnstructuredVolumeMapper::RunFrame(const FrameSetup& s, bool paral
       ranks.SetUsePairwiseExchange(!this->ExchangeThroughMPI);
       in.Exchange = !parallel ? "none" : (ranks.UsesMPI() ? "mpi" : "pairwise");
       hvr::Communicator& comm = parallel ? static_cast<hvr::Communicator&>(ranks) : self;
-      ok = in.Frame.Render(mesh, s.View, in.TF, s.Options, comm, SMPFor(), in.Result);
+      // In parallel a rank that aborts also tells the others at once (HvrControllerCommunicator
+      // notices, MPI only), so that they stop at their next check rather than at the end of
+      // the sampling step they are in; the frame's agreement after each step is unchanged.
+      hvr::FrameOptions options = s.Options;
+      if (parallel && s.Options.Abort)
+      {
+        options.Abort = [&ranks, &s]()
+        {
+          if (ranks.AbortNotified())
+          {
+            return true;
+          }
+          if (s.Options.Abort())
+          {
+            ranks.NotifyAbort();
+            return true;
+          }
+          return false;
+        };
+      }
+      ok = in.Frame.Render(mesh, s.View, in.TF, options, comm, SMPFor(), in.Result);
+      if (parallel && in.Result.Aborted)
+      {
+        ranks.FinishAbortNotices(); // collective: every rank knows the frame was aborted
+      }
     });
   if (!ok)
   {

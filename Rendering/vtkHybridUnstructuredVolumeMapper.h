@@ -60,8 +60,10 @@
  * drawn, it is not an error, and the statistics say "aborted": true. The next render starts
  * afresh (vtkRenderWindow::Render resets AbortRender). In parallel an abort on one rank stops
  * the frame on every rank: the ranks agree after each sampling step, so every rank makes the
- * same collective calls and none waits for another; ranks that did not abort finish the
- * sampling step they are in first. Nothing is to be set for either; see GetLastFrameAborted.
+ * same collective calls and none waits for another. Through MPI the aborting rank also tells
+ * the others at once, and they stop at their next check; with another controller they finish
+ * the sampling step they are in first. Nothing is to be set for either; see
+ * GetLastFrameAborted.
  *
  * Parallel rendering: with a controller of more than one process, Render() is collective
  * (every rank must call it for the same frame, with the same camera and viewport size). Each

@@ -1,8 +1,9 @@
 # An abort on one rank of N (hybrid-render --test-abort-rank R: an AbortCheckEvent observer on
 # rank R's render window aborts the first frame once the mapper has reported progress):
 #   - nobody hangs (each mpiexec has a timeout, and so has the test);
-#   - every rank's first frame ends aborted, and the aborting rank took far fewer samples than
-#     in the whole frame;
+#   - every rank's first frame ends aborted, the aborting rank took far fewer samples than in
+#     the whole frame, and every other rank fewer too (told at once, it stopped sampling
+#     rather than finishing its step);
 #   - the second frame is complete on every rank, with every rank's samples exactly those of
 #     a run without the abort, and its picture is that run's (max channel difference 2/255, as
 #     CheckMPI.cmake).
@@ -13,7 +14,7 @@ set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT_CONFIRM} 1)
 set(ENV{OMPI_MCA_rmaps_base_oversubscribe} 1)
 file(MAKE_DIRECTORY "${OUT}")
-set(common --dataset enzo --cells 24000 --size 128x128 --samples 8000 --threads 1
+set(common --dataset enzo --cells 24000 --size 128x128 --samples 16000 --threads 1
   --camera mid-zoom --mode object-order)
 execute_process(COMMAND "${MPIEXEC}" -n ${N} --oversubscribe "${CLI}" ${common}
   --output "${OUT}/plain.png" --stats "${OUT}/plain.json"
@@ -46,6 +47,12 @@ foreach (r RANGE ${last})
   if (NOT samples_2_${r} EQUAL plain_samples)
     message(SEND_ERROR "rank ${r}: the frame after the abort took ${samples_2_${r}} samples, a "
       "run without it ${plain_samples}")
+  endif ()
+endforeach ()
+foreach (r RANGE ${last})
+  if (samples_2_${r} GREATER 0 AND NOT samples_1_${r} LESS samples_2_${r})
+    message(SEND_ERROR "rank ${r} took all its ${samples_2_${r}} samples in the aborted frame: "
+      "it did not stop")
   endif ()
 endforeach ()
 math(EXPR most "${samples_2_${R}} / 2")
