@@ -70,10 +70,12 @@ bool HvrControllerCommunicator::AbortNotified()
   const int n = this->Size(), me = this->Rank();
   for (int s = 0; a.MPI && !a.Arrived && s < n; ++s)
   {
-    int flag = 0, from = -1;
-    if (s != me && a.MPI->Iprobe(s, NoticeTag, &flag, &from) && flag)
+    // Twice: an MPI_Iprobe that finds nothing makes progress only afterwards (Open MPI's ob1
+    // matches, then progresses), so a notice that has just arrived is seen by the next one.
+    for (int k = 0; s != me && k < 2 && !a.Arrived; ++k)
     {
-      a.Arrived = true;
+      int flag = 0, from = -1;
+      a.Arrived = a.MPI->Iprobe(s, NoticeTag, &flag, &from) && flag;
     }
   }
   return a.Arrived;
