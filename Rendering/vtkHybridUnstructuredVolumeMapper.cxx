@@ -4,6 +4,8 @@
 #include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
 #include "vtkOutputWindow.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
@@ -68,6 +70,32 @@ std::string ChooseBackend()
 #else
   return current;
 #endif
+}
+
+// Runs an observer call (ProgressEvent, AbortCheckEvent) from inside the render so that the
+// render goes on with the window's OpenGL context current and its state as VTK recorded it.
+// An observer that paints leaves another context or framebuffer bound: ParaView's progress
+// bar repaints itself at once (pqProgressWidget::updateUI), and Qt composes the window with
+// an OpenGL context of its own, after which the image was drawn into the wrong framebuffer
+// (the GUI showed the background only).
+template<class F>
+void KeepOpenGL(vtkRenderWindow* window, F&& call)
+{
+  vtkOpenGLRenderWindow* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
+  vtkOpenGLState* state = gl ? gl->GetState() : nullptr;
+  if (state)
+  {
+    state->Push();
+  }
+  call();
+  if (state)
+  {
+    if (!gl->IsCurrent())
+    {
+      gl->MakeCurrent();
+    }
+    state->Pop();
+  }
 }
 
 // This rank's phases (setup, the frame's steps, draw) with seconds, the cell counts and
@@ -330,23 +358,32 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // render window's CheckAbortStatus() (which fires AbortCheckEvent) between chunks of work.
   // The core asks both on this thread; it reports 1 itself before the image is drawn, which
   // is left to the end of Render. An abort on any rank stops the frame on every rank.
+  // The observers run in the middle of the render (between waves, with no OpenGL work of
+  // the mapper under way); KeepOpenGL gives the rest of it the window's context and state back.
   vtkRenderWindow* window = ren->GetRenderWindow();
-  setup.Options.Progress = [this](double f)
+  auto progress = [this, window](double f)
+  { KeepOpenGL(window, [this, f]() { this->UpdateProgress(f); }); };
+  setup.Options.Progress = [progress](double f)
   {
     if (f < 1.0)
     {
-      this->UpdateProgress(f);
+      progress(f);
     }
   };
-  setup.Options.Abort = [window]() { return window && window->CheckAbortStatus() != 0; };
-  this->UpdateProgress(0.0);
+  setup.Options.Abort = [window]()
+  {
+    bool abort = false;
+    KeepOpenGL(window, [window, &abort]() { abort = window && window->CheckAbortStatus() != 0; });
+    return abort;
+  };
+  progress(0.0);
   if (this->RunFrame(setup, parallel))
   {
     // An aborted frame has no image: nothing is drawn, and it is reported as aborted.
     this->DrawImage(ren, setup.Width, setup.Height);
     this->ReportFrame(tStart);
   }
-  this->UpdateProgress(1.0);
+  progress(1.0);
 }
 
 bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
