@@ -318,6 +318,25 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       PASS_REGULAR_EXPRESSION "TestStatistics: ok")
   endforeach ()
 endif ()
+# Progress of a long Hybrid Volume render through ParaView's progress handler and the
+# representation, and an abort from an AbortCheckEvent observer on the (root's) view window;
+# serial and on 2 ranks.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.Progress.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestProgress.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" ${_n})
+    set_tests_properties(HybridVolume.Representation.Progress.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestProgress: ok" FAIL_REGULAR_EXPRESSION "FAIL ")
+  endforeach ()
+endif ()
 find_program(PVSERVER_EXECUTABLE pvserver)
 if (PVSERVER_EXECUTABLE AND MPIEXEC_EXECUTABLE)
   add_test(NAME HybridVolume.ClientServer.2

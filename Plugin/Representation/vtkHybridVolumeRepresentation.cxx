@@ -3,6 +3,7 @@
 #include "vtkAppendFilter.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataObject.h"
@@ -93,9 +94,26 @@ vtkHybridVolumeRepresentation::vtkHybridVolumeRepresentation()
   this->LocalGrid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   this->Actor->SetMapper(this->Mapper);
   this->Actor->SetEnableLOD(0);
+  // ParaView's progress handler listens to the representation (vtkSIProxy registers every
+  // proxy's VTK object with vtkPVProgressHandler::RegisterProgressEvent), not to its mapper.
+  this->MapperProgressTag = this->Mapper->AddObserver(
+    vtkCommand::ProgressEvent, this, &vtkHybridVolumeRepresentation::OnMapperProgress);
 }
 
-vtkHybridVolumeRepresentation::~vtkHybridVolumeRepresentation() = default;
+vtkHybridVolumeRepresentation::~vtkHybridVolumeRepresentation()
+{
+  this->Mapper->RemoveObserver(this->MapperProgressTag);
+}
+
+void vtkHybridVolumeRepresentation::OnMapperProgress(vtkObject*, unsigned long, void* callData)
+{
+  // The render's progress as the representation's, under a name of its own (the handler
+  // shows the progress text, else the class name). SetProgressText does not modify the
+  // algorithm, so this does not make the representation execute again.
+  this->SetProgressText("Hybrid Volume render");
+  this->UpdateProgress(*static_cast<double*>(callData));
+  this->SetProgressText(nullptr);
+}
 
 int vtkHybridVolumeRepresentation::FillInputPortInformation(int, vtkInformation* info)
 {

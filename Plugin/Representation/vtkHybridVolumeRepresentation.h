@@ -23,6 +23,18 @@
  * (Magnitude, X, Y, ... in the coloring combo box), as Volume passes them to its mappers.
  *
  * Interactive (LOD) renders use InteractiveSamplesPerRay instead of SamplesPerRay.
+ *
+ * Progress: the mapper's progress through a render (its ProgressEvent, 0 to 1) is forwarded as
+ * this representation's own ProgressEvent, with the progress text "Hybrid Volume render".
+ * ParaView's vtkPVProgressHandler listens to the VTK objects of proxies (vtkSIProxy registers
+ * them), so to the representation and not to its mapper; it reports only between
+ * PrepareProgress and CleanupPendingProgress, which vtkSMViewProxy's still and interactive
+ * renders call around the render, at most every 0.1 s in the GUI (1 s in pvbatch and
+ * pvserver, vtkPVProgressHandler::ProgressInterval), and in parallel the root rank's only.
+ * ParaView 5.11 never asks a render to abort (nothing observes the render window's
+ * AbortCheckEvent or sets AbortRender, and the GUI holds mouse and key presses back while a
+ * render reports progress); the mapper honours vtkRenderWindow::CheckAbortStatus for
+ * applications that do.
  */
 #ifndef vtkHybridVolumeRepresentation_h
 #define vtkHybridVolumeRepresentation_h
@@ -150,6 +162,8 @@ protected:
   void WarnAboutIgnoredSettings();
   /** EmptyGrid (no cells) carrying an empty array `name` (none when null). */
   void SetEmptyGridArray(const char* name, bool cells);
+  /** Forwards the mapper's ProgressEvent as the representation's own (ParaView shows it). */
+  void OnMapperProgress(vtkObject* caller, unsigned long event, void* callData);
 
   vtkNew<vtkHybridUnstructuredVolumeMapper> Mapper;
   vtkSmartPointer<vtkUnstructuredGrid> LocalGrid;
@@ -167,6 +181,7 @@ protected:
   bool WarnedSpecular = false;
   bool WarnedSeparateOpacity = false;
   std::string StatisticsTable;
+  unsigned long MapperProgressTag = 0;
 
 private:
   vtkHybridVolumeRepresentation(const vtkHybridVolumeRepresentation&) = delete;
