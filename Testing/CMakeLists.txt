@@ -51,6 +51,12 @@ if (PARAVIEW_EXECUTABLE)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/gui-marker.txt")
   set_tests_properties(HybridVolume.PluginLoad.GUI PROPERTIES LABELS plugin TIMEOUT 400)
+  # In the desktop application a long render's progress reaches the session's progress
+  # handler (what drives the progress bar), and the view window has no abort observer.
+  add_test(NAME HybridVolume.Progress.GUI
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestProgressGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/progress-gui-marker.txt")
+  set_tests_properties(HybridVolume.Progress.GUI PROPERTIES LABELS "plugin;gui" TIMEOUT 400)
 endif ()
 
 # ---- hybrid-render, the command-line program.
