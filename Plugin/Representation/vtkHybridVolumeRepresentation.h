@@ -31,10 +31,10 @@
  * PrepareProgress and CleanupPendingProgress, which vtkSMViewProxy's still and interactive
  * renders call around the render, at most every 0.1 s in the GUI (1 s in pvbatch and
  * pvserver, vtkPVProgressHandler::ProgressInterval), and in parallel the root rank's only.
- * ParaView 5.11 never asks a render to abort (nothing observes the render window's
- * AbortCheckEvent or sets AbortRender, and the GUI holds mouse and key presses back while a
- * render reports progress); the mapper honours vtkRenderWindow::CheckAbortStatus for
- * applications that do.
+ * ParaView 5.11 never asks a render to abort (the view's render window has no AbortCheckEvent
+ * observer, in the GUI or in pvbatch, and nothing in its API aborts a render; the GUI's
+ * pqProgressManager filters mouse and key presses out during every render); the mapper
+ * honours vtkRenderWindow::CheckAbortStatus for applications and scripts that ask.
  */
 #ifndef vtkHybridVolumeRepresentation_h
 #define vtkHybridVolumeRepresentation_h
