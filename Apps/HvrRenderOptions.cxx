@@ -91,7 +91,8 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--threshold",
   "--split",
   "--exchange",
-  "--integration" };
+  "--integration",
+  "--test-abort-rank" };
 
 [[noreturn]] void Bad(const std::string& message)
 {
@@ -208,6 +209,10 @@ void CheckCombinations(const std::map<std::string, std::string>& opt)
   if (has("--component") && has("--mapper") && opt.at("--mapper") != "hybrid")
   {
     Bad("--component works with --mapper hybrid only");
+  }
+  if (has("--test-abort-rank") && has("--mapper") && opt.at("--mapper") != "hybrid")
+  {
+    Bad("--test-abort-rank works with --mapper hybrid only");
   }
 }
 
@@ -401,6 +406,11 @@ void ParseParallel(const std::map<std::string, std::string>& opt, RenderOptions&
     {
       Bad("--integration: expected sampled or exact, got '" + o.Integration + "'");
     }
+  }
+  if (opt.count("--test-abort-rank"))
+  {
+    o.TestAbortRank =
+      static_cast<int>(ParseInt("--test-abort-rank", opt.at("--test-abort-rank"), 0, 1000000));
   }
 }
 

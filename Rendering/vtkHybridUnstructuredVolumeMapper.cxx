@@ -4,6 +4,8 @@
 #include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
 #include "vtkOutputWindow.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
@@ -70,6 +72,32 @@ std::string ChooseBackend()
 #endif
 }
 
+// Runs an observer call (ProgressEvent, AbortCheckEvent) from inside the render so that the
+// render goes on with the window's OpenGL context current and its state as VTK recorded it.
+// An observer that paints leaves another context or framebuffer bound: ParaView's progress
+// bar repaints itself at once (pqProgressWidget::updateUI), and Qt composes the window with
+// an OpenGL context of its own, after which the image was drawn into the wrong framebuffer
+// (the GUI showed the background only).
+template<class F>
+void KeepOpenGL(vtkRenderWindow* window, F&& call)
+{
+  vtkOpenGLRenderWindow* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
+  vtkOpenGLState* state = gl ? gl->GetState() : nullptr;
+  if (state)
+  {
+    state->Push();
+  }
+  call();
+  if (state)
+  {
+    if (!gl->IsCurrent())
+    {
+      gl->MakeCurrent();
+    }
+    state->Pop();
+  }
+}
+
 // This rank's phases (setup, the frame's steps, draw) with seconds, the cell counts and
 // samples, as lines of text.
 std::string SummaryTable(const nlohmann::ordered_json& j)
@@ -101,9 +129,15 @@ std::string SummaryTable(const nlohmann::ordered_json& j)
     j["samples_per_ray"].get<int>(),
     j["partials"].get<long long>(),
     j["peak_sample_bytes"].get<double>() / 1048576.0);
-  return o + line;
+  o += line;
+  if (j.value("aborted", false))
+  {
+    o += "aborted by the render window's abort check: nothing drawn\n";
+  }
+  return o;
 }
-// One line: time, cells, samples, ranks and load imbalance of the frame.
+// One line: time, cells, samples, ranks and load imbalance of the frame, and whether it was
+// aborted.
 std::string SummaryLine(const nlohmann::ordered_json& j)
 {
   const auto& c = j["cells"];
@@ -123,7 +157,7 @@ std::string SummaryLine(const nlohmann::ordered_json& j)
     ranks,
     ranks > 1 ? "ranks" : "rank",
     j["load_imbalance"].get<double>());
-  return line;
+  return std::string(line) + (j.value("aborted", false) ? ", aborted" : "");
 }
 } // namespace
 
@@ -252,6 +286,11 @@ vtkIdType vtkHybridUnstructuredVolumeMapper::GetLastNumberOfPartials()
   return static_cast<vtkIdType>(this->Internal->Result.Stats.Totals().Sampling.Partials);
 }
 
+bool vtkHybridUnstructuredVolumeMapper::GetLastFrameAborted()
+{
+  return !this->Internal->JSON.empty() && this->Internal->Result.Aborted;
+}
+
 void vtkHybridUnstructuredVolumeMapper::GetLastImage(vtkFloatArray* out)
 {
   if (!out)
@@ -309,12 +348,41 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   FrameSetup setup;
-  if (!this->SetUpFrame(ren, vol, parallel, setup) || !this->RunFrame(setup, parallel))
+  if (!this->SetUpFrame(ren, vol, parallel, setup))
   {
     return;
   }
-  this->DrawImage(ren, setup.Width, setup.Height);
-  this->ReportFrame(tStart);
+  // Progress and abort as VTK's unstructured-grid volume mappers do them: ProgressEvent
+  // (UpdateProgress) from 0 as the frame starts to 1 once it is over, drawn or not, and the
+  // render window's CheckAbortStatus() (which fires AbortCheckEvent) between chunks of work.
+  // The core asks both on this thread; it reports 1 itself before the image is drawn, which
+  // is left to the end of Render. An abort on any rank stops the frame on every rank.
+  // The observers run in the middle of the render (between waves, with no OpenGL work of
+  // the mapper under way); KeepOpenGL gives the rest of it the window's context and state back.
+  vtkRenderWindow* window = ren->GetRenderWindow();
+  auto progress = [this, window](double f)
+  { KeepOpenGL(window, [this, f]() { this->UpdateProgress(f); }); };
+  setup.Options.Progress = [progress](double f)
+  {
+    if (f < 1.0)
+    {
+      progress(f);
+    }
+  };
+  setup.Options.Abort = [window]()
+  {
+    bool abort = false;
+    KeepOpenGL(window, [window, &abort]() { abort = window && window->CheckAbortStatus() != 0; });
+    return abort;
+  };
+  progress(0.0);
+  if (this->RunFrame(setup, parallel))
+  {
+    // An aborted frame has no image: nothing is drawn, and it is reported as aborted.
+    this->DrawImage(ren, setup.Width, setup.Height);
+    this->ReportFrame(tStart);
+  }
+  progress(1.0);
 }
 
 bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
@@ -450,7 +518,31 @@ bool vtkHybridUnstructuredVolumeMapper::RunFrame(const FrameSetup& s, bool paral
       ranks.SetUsePairwiseExchange(!this->ExchangeThroughMPI);
       in.Exchange = !parallel ? "none" : (ranks.UsesMPI() ? "mpi" : "pairwise");
       hvr::Communicator& comm = parallel ? static_cast<hvr::Communicator&>(ranks) : self;
-      ok = in.Frame.Render(mesh, s.View, in.TF, s.Options, comm, SMPFor(), in.Result);
+      // In parallel a rank that aborts also tells the others at once (HvrControllerCommunicator
+      // notices, MPI only), so that they stop at their next check rather than at the end of
+      // the sampling step they are in; the frame's agreement after each step is unchanged.
+      hvr::FrameOptions options = s.Options;
+      if (parallel && s.Options.Abort)
+      {
+        options.Abort = [&ranks, &s]()
+        {
+          if (ranks.AbortNotified())
+          {
+            return true;
+          }
+          if (s.Options.Abort())
+          {
+            ranks.NotifyAbort();
+            return true;
+          }
+          return false;
+        };
+      }
+      ok = in.Frame.Render(mesh, s.View, in.TF, options, comm, SMPFor(), in.Result);
+      if (parallel && in.Result.Aborted)
+      {
+        ranks.FinishAbortNotices(); // collective: every rank knows the frame was aborted
+      }
     });
   if (!ok)
   {
@@ -516,6 +608,7 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
   frame["threads"] = in.Threads;
   frame["smp_backend"] = in.Backend;
   frame["exchange"] = in.Exchange;
+  frame["aborted"] = in.Result.Aborted;
   in.JSON = frame.dump(2) + "\n";
   in.Table = SummaryTable(frame);
   in.ParallelTable = hvr::StatisticsTable(in.Result.Stats);

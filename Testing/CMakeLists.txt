@@ -51,6 +51,12 @@ if (PARAVIEW_EXECUTABLE)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/gui-marker.txt")
   set_tests_properties(HybridVolume.PluginLoad.GUI PROPERTIES LABELS plugin TIMEOUT 400)
+  # In the desktop application a long render's progress reaches the session's progress
+  # handler (what drives the progress bar), and the view window has no abort observer.
+  add_test(NAME HybridVolume.Progress.GUI
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestProgressGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/progress-gui-marker.txt")
+  set_tests_properties(HybridVolume.Progress.GUI PROPERTIES LABELS "plugin;gui" TIMEOUT 400)
 endif ()
 
 # ---- hybrid-render, the command-line program.
@@ -238,6 +244,20 @@ if (MPIEXEC_EXECUTABLE)
     set_tests_properties(HybridVolume.MPI.SameImage.${_name} PROPERTIES LABELS mpi TIMEOUT 900
       RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
   endforeach ()
+  # An abort on one rank (root or not) stops the frame on every rank without a hang, and the
+  # next frame is whole (hybrid-render's hidden --test-abort-rank).
+  foreach (_case "2|0" "3|1")
+    string(REPLACE "|" ";" _parts "${_case}")
+    list(GET _parts 0 _n)
+    list(GET _parts 1 _r)
+    add_test(NAME HybridVolume.MPI.AbortOnOneRank.${_n}.${_r}
+      COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+        -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
+        -DR=${_r} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/abort-${_n}-${_r}
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIAbort.cmake")
+    set_tests_properties(HybridVolume.MPI.AbortOnOneRank.${_n}.${_r} PROPERTIES
+      LABELS "mpi;cli" TIMEOUT 300 RUN_SERIAL ON)
+  endforeach ()
 endif ()
 
 # ---- The "Hybrid Volume" representation in pvbatch: serial (with baselines), then 2 and 4
@@ -325,6 +345,25 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
       PASS_REGULAR_EXPRESSION "TestStatistics: ok")
+  endforeach ()
+endif ()
+# Progress of a long Hybrid Volume render through ParaView's progress handler and the
+# representation, and an abort from an AbortCheckEvent observer on the (root's) view window;
+# serial and on 2 ranks.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.Progress.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestProgress.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" ${_n})
+    set_tests_properties(HybridVolume.Representation.Progress.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestProgress: ok" FAIL_REGULAR_EXPRESSION "FAIL ")
   endforeach ()
 endif ()
 find_program(PVSERVER_EXECUTABLE pvserver)
