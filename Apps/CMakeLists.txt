@@ -12,7 +12,8 @@ target_link_libraries(HybridVolumePresets PUBLIC VTK::RenderingCore VTK::CommonD
 find_package(nlohmann_json 3 REQUIRED)
 
 add_executable(hybrid-render hybrid-render.cxx
-  HvrRenderOptions.cxx HvrMeshInput.cxx HvrMeshSplit.cxx HvrImageOutput.cxx)
+  HvrRenderOptions.cxx HvrMeshInput.cxx HvrMeshSplit.cxx HvrImageOutput.cxx
+  HvrAccuracyStudy.cxx)
 target_link_libraries(hybrid-render PRIVATE
   HybridVolume::Rendering HybridVolume::Filters HybridVolumePresets
   VTK::IOLegacy VTK::IOXML VTK::IOParallelXML VTK::IOImage VTK::RenderingOpenGL2

@@ -1,5 +1,6 @@
 #include "HvrRenderOptions.h"
 
+#include "HvrAccuracyStudy.h"
 #include "HvrCLIError.h"
 #include "HvrCameraPresets.h"
 #include "HvrImageOutput.h"
@@ -40,7 +41,9 @@ Camera (default --camera zoom-out):
   --camera-position x,y,z --focal-point x,y,z [--view-up x,y,z] [--view-angle DEG]
   --parallel-scale S                      orthographic projection with this half height
 Image and sampling:
-  --size WxH (default 1024x1024)  --samples S (default 512)  --threads N (default 0 = all)
+  --size WxH (default 1024x1024)  --samples S|auto (default 512)  --threads N (default 0 = all)
+    --target-error E (with --samples auto: the error aimed at, as a fraction of full
+        intensity or as N/255; default 0.5/255)
     --termination A (early ray termination opacity, default 0.999; 1 = off)
   --integration sampled|exact (default sampled): samples along the rays, or every ray piece
         through a cell integrated in closed form (then --samples does not change the picture)
@@ -56,6 +59,12 @@ Parallel (under mpiexec -n N; every rank keeps its own piece):
 Output:
   --output FILE  image; the type by the extension: .png, .jpg/.jpeg, .tif/.tiff, .bmp, .ppm
   --stats FILE.json  --frames N (render N frames, report the last; default 1)
+  --float-image FILE.raw  the hybrid mapper's image before 8-bit rounding: W x H x 4
+        little-endian float32, premultiplied RGBA, row 0 at the bottom (for error studies)
+  --accuracy-study LIST   after the frame, render the scene once per entry of LIST (e.g.
+        exact,auto,64,256,1024: integration exact, samples auto, or a fixed S), each --frames
+        times, and print (and add to --stats) its fastest frame time and its error against
+        the exact integration (RMSE, largest, share of pixels within --target-error)
   (rank 0 writes the files and prints the tables; their folders must exist)
 Comparison (benchmarks):
   --mapper hybrid|bunyk|projected-tetra   render with this mapper instead (default hybrid): VTK's
@@ -80,11 +89,14 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--parallel-scale",
   "--size",
   "--samples",
+  "--target-error",
   "--threads",
   "--termination",
   "--background",
   "--output",
   "--stats",
+  "--float-image",
+  "--accuracy-study",
   "--frames",
   "--mapper",
   "--mode",
@@ -209,6 +221,13 @@ void CheckCombinations(const std::map<std::string, std::string>& opt)
   if (has("--component") && has("--mapper") && opt.at("--mapper") != "hybrid")
   {
     Bad("--component works with --mapper hybrid only");
+  }
+  for (const char* flag : { "--float-image", "--accuracy-study" })
+  {
+    if (has(flag) && has("--mapper") && opt.at("--mapper") != "hybrid")
+    {
+      Bad(std::string(flag) + " works with --mapper hybrid only");
+    }
   }
   if (has("--test-abort-rank") && has("--mapper") && opt.at("--mapper") != "hybrid")
   {
@@ -337,7 +356,22 @@ void ParseImage(const std::map<std::string, std::string>& opt, RenderOptions& o)
   }
   if (opt.count("--samples"))
   {
-    o.Samples = static_cast<int>(ParseInt("--samples", opt.at("--samples"), 1, 1000000));
+    const std::string& v = opt.at("--samples");
+    o.Samples = v == "auto" ? 0 : static_cast<int>(ParseInt("--samples", v, 1, 1000000));
+  }
+  if (opt.count("--target-error"))
+  {
+    const std::string& v = opt.at("--target-error");
+    const size_t slash = v.find('/');
+    const double e = slash == std::string::npos
+      ? ParseNumber("--target-error", v)
+      : ParseNumber("--target-error", v.substr(0, slash)) /
+        ParseNumber("--target-error", v.substr(slash + 1));
+    if (!(e >= 1e-6 && e <= 1))
+    {
+      Bad("--target-error: expected a value in [1e-6, 1] (e.g. 0.5/255), got '" + v + "'");
+    }
+    o.TargetError = e;
   }
   if (opt.count("--threads"))
   {
@@ -430,6 +464,15 @@ void ParseOutput(const std::map<std::string, std::string>& opt, RenderOptions& o
     Bad("--output: unknown image type of '" + o.Output + "' (use " + ImageTypes() + ")");
   }
   o.Stats = opt.count("--stats") ? opt.at("--stats") : "";
+  o.FloatImage = opt.count("--float-image") ? opt.at("--float-image") : "";
+  if (opt.count("--accuracy-study"))
+  {
+    std::string error;
+    if (!hvr::ParseStudyConfigurations(opt.at("--accuracy-study"), o.Study, error))
+    {
+      Bad("--accuracy-study: " + error);
+    }
+  }
 }
 } // namespace
 

@@ -49,7 +49,8 @@ struct RenderOptions
   // Image and sampling.
   int Width = 1024;
   int Height = 1024;
-  int Samples = 512;
+  int Samples = 512;              ///< 0: auto
+  double TargetError = 0.5 / 255; ///< with Samples 0
   int Threads = 0;
   int Frames = 1;
   double Termination = 0.999;
@@ -70,6 +71,8 @@ struct RenderOptions
 
   // Output.
   std::string Output;
+  std::string FloatImage;         ///< --float-image: the hybrid mapper's float RGBA
+  std::vector<std::string> Study; ///< --accuracy-study configurations
   std::string Stats;
   std::string Mapper = "hybrid";
 

@@ -13,6 +13,7 @@
 #include "vtkDataArray.h"
 #include "vtkDummyController.h"
 #include "vtkEnzoLikeSource.h"
+#include "vtkFloatArray.h"
 #include "vtkImageWriter.h"
 #include "vtkMPIController.h"
 #include "vtkMultiProcessController.h"
@@ -30,6 +31,7 @@
 #include "vtkWindowToImageFilter.h"
 #include "vtk_mpi.h"
 
+#include "HvrAccuracyStudy.h"
 #include "HvrCLIError.h"
 #include "HvrCameraPresets.h"
 #include "HvrImageOutput.h"
@@ -334,6 +336,7 @@ void BuildMapper(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
   }
   vtkHybridUnstructuredVolumeMapper* h = scene.Hybrid;
   h->SetSamplesPerRay(opt.Samples);
+  h->SetTargetError(opt.TargetError);
   h->SetNumberOfThreads(opt.Threads);
   h->SetEarlyRayTerminationOpacity(opt.Termination);
   h->SetController(Controller);
@@ -520,6 +523,20 @@ void WriteImage(const RenderOptions& opt, Scene& scene)
   }
 }
 
+/// The hybrid mapper's last image as raw float32 RGBA (rank 0 holds the whole image).
+void WriteFloatImage(const RenderOptions& opt, Scene& scene)
+{
+  vtkNew<vtkFloatArray> rgba;
+  scene.Hybrid->GetLastImage(rgba);
+  std::ofstream out(opt.FloatImage, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(rgba->GetPointer(0)),
+    static_cast<std::streamsize>(sizeof(float) * 4 * rgba->GetNumberOfTuples()));
+  if (!out)
+  {
+    throw CLIError("could not write '" + opt.FloatImage + "'", 1);
+  }
+}
+
 void PrintSummary(const RenderOptions& opt,
   const LoadedMesh& mesh,
   Scene& scene,
@@ -551,12 +568,13 @@ void PrintSummary(const RenderOptions& opt,
       (Ranks() > 1 ? std::string(", threshold ") + threshold
                    : std::string(" (mode and threshold have no effect on one process)"));
   }
-  std::printf("hybrid-render: %s, %s, %d x %d, %d samples per ray, tf %s, camera %s, %d %s, %s\n",
+  const std::string samples = opt.Samples > 0 ? std::to_string(opt.Samples) : "auto";
+  std::printf("hybrid-render: %s, %s, %d x %d, %s samples per ray, tf %s, camera %s, %d %s, %s\n",
     mesh.Name.c_str(),
     cells.c_str(),
     opt.Width,
     opt.Height,
-    opt.Samples,
+    samples.c_str(),
     opt.TransferFunctionName().c_str(),
     opt.CameraName().c_str(),
     Ranks(),
@@ -625,23 +643,40 @@ void Run(const RenderOptions& opt)
     {
       hvr::CheckWritable("--stats", opt.Stats);
     }
+    if (!opt.FloatImage.empty())
+    {
+      hvr::CheckWritable("--float-image", opt.FloatImage);
+    }
   }
   LoadedMesh mesh;
   LoadMesh(opt, mesh);
   Scene scene;
   BuildScene(opt, mesh, scene);
   const double renderSeconds = RenderFrames(opt, scene);
-  const JSON frameStats = FrameStatistics(opt, scene);
-  if (Rank() != 0)
+  JSON frameStats = FrameStatistics(opt, scene);
+  if (Rank() == 0)
   {
-    return;
+    if (!opt.Output.empty())
+    {
+      WriteImage(opt, scene);
+    }
+    if (!opt.FloatImage.empty())
+    {
+      WriteFloatImage(opt, scene);
+    }
+    PrintSummary(opt, mesh, scene, frameStats, renderSeconds);
   }
-  if (!opt.Output.empty())
+  if (!opt.Study.empty()) // collective; after the timed frame's outputs
   {
-    WriteImage(opt, scene);
+    const JSON rows =
+      hvr::RunAccuracyStudy(scene.Window, scene.Hybrid, opt.Study, opt.TargetError, opt.Frames);
+    if (Rank() == 0)
+    {
+      std::printf("%s", hvr::AccuracyStudyTable(rows, opt.TargetError).c_str());
+    }
+    frameStats["accuracy_study"] = rows;
   }
-  PrintSummary(opt, mesh, scene, frameStats, renderSeconds);
-  if (!opt.Stats.empty())
+  if (Rank() == 0 && !opt.Stats.empty())
   {
     WriteStatistics(opt, mesh, scene, frameStats, renderSeconds);
   }

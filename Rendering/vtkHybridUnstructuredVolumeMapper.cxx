@@ -484,6 +484,7 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
     in.TF);
   hvr::FrameOptions& o = s.Options;
   o.Sampling.SamplesPerRay = this->SamplesPerRay;
+  o.AutoSamples.TargetError = this->TargetError;
   o.Sampling.TerminationOpacity = static_cast<float>(
     this->EarlyRayTerminationOpacity >= 1.0 ? 2.0 : this->EarlyRayTerminationOpacity);
   o.Sampling.TileSize = this->TileSize;
@@ -640,7 +641,9 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
 void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "SamplesPerRay: " << this->SamplesPerRay << "\n";
+  os << indent << "SamplesPerRay: " << this->SamplesPerRay
+     << (this->SamplesPerRay == AUTOMATIC_SAMPLES ? " (automatic)" : "") << "\n";
+  os << indent << "TargetError: " << this->TargetError << "\n";
   os << indent << "VectorMode: " << this->VectorMode << "\n";
   os << indent << "VectorComponent: " << this->VectorComponent << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";

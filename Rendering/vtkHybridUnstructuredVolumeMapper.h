@@ -124,10 +124,27 @@ public:
    * visible cells. Default 512: about one sample per pixel footprint across a mesh that fills
    * a 512-1024 pixel view, which keeps a 1M-cell frame interactive on a few cores while the
    * opacity stays exact for homogeneous regions; the paper's benchmarks use 1000.
-   * Range [1, 1000000].
+   * 0 (AUTOMATIC_SAMPLES): chosen every frame from the scene, the fewest samples whose
+   * estimated error stays within TargetError (the transfer function's steepest change over
+   * the scalar change between samples, the attenuation, the visible depth range; the same
+   * on every rank); the statistics report the choice and what bounded it.
+   * Range [0, 1000000].
    */
-  vtkSetClampMacro(SamplesPerRay, int, 1, 1000000);
+  vtkSetClampMacro(SamplesPerRay, int, 0, 1000000);
   vtkGetMacro(SamplesPerRay, int);
+  enum
+  {
+    AUTOMATIC_SAMPLES = 0
+  };
+  ///@}
+
+  ///@{
+  /**
+   * The error automatic samples per ray aim at, in intensity units (1: full intensity) of a
+   * pixel's colour and opacity. Default 0.5 / 255 (half an 8-bit step). Range [1e-6, 1].
+   */
+  vtkSetClampMacro(TargetError, double, 1e-6, 1.0);
+  vtkGetMacro(TargetError, double);
   ///@}
 
   ///@{
@@ -392,6 +409,7 @@ protected:
   ~vtkHybridUnstructuredVolumeMapper() override;
 
   int SamplesPerRay = 512;
+  double TargetError = 0.5 / 255;
   int VectorMode = DISABLED;
   int VectorComponent = 0;
   double EarlyRayTerminationOpacity = 0.999;

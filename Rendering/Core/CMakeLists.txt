@@ -2,6 +2,7 @@
 # compositor, camera/screen mapping, exact predicates, cell splitting.
 set(_hvr_core_sources
   HvrAssess.cxx
+  HvrAutoSamples.cxx
   HvrCompositor.cxx
   HvrCostModel.cxx
   HvrExactIntegral.cxx

@@ -221,11 +221,33 @@ void Frame::AssessCells()
     this->Fail("the ranks disagree on the image size or the frame's options (this rank: " +
       std::to_string(this->W) + " x " + std::to_string(this->H) + ")");
   }
-  this->Assess.Depth = MakeDepthSampling(r[0], -r[1], o.Sampling.SamplesPerRay);
+  this->Assess.AutoSamples = false;
+  this->Assess.Depth = MakeDepthSampling(r[0],
+    -r[1],
+    this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay(r[0], -r[1])
+                                                  : o.Sampling.SamplesPerRay);
   if (o.Progress)
   {
     o.Progress(0.05);
   }
+}
+
+int Frame::ChooseSamplesPerRay(double zmin, double zmax)
+{
+  // Collective: every rank gets here (the ranks agreed on SamplesPerRay <= 0).
+  Assessment& a = this->Assess;
+  a.AutoSamples = true;
+  a.Samples = SampleChoice();
+  if (this->Options.Sampling.Integration == Integration::Exact)
+  {
+    a.Samples.Samples = 512; // depth slabs only: the exact picture does not depend on them
+    a.Samples.Bound = "exact integration";
+    return a.Samples.Samples;
+  }
+  MeasureSampleNeeds(*this->Mesh, *this->V, *this->TF, this->Cells, *this->For, a.Needs);
+  ReduceSampleNeeds(a.Needs, [this](double* v, int n, ReduceOp op) { this->Reduce(v, n, op); });
+  a.Samples = ChooseSamples(a.Needs, *this->V, zmin, zmax, this->Options.AutoSamples);
+  return a.Samples.Samples;
 }
 
 void Frame::ClassifyCells()
@@ -704,6 +726,9 @@ void Frame::GatherStatistics()
   st.Integration = this->Options.Sampling.Integration;
   st.Threshold = this->Classify.Threshold;
   st.Depth = this->Assess.Depth;
+  st.AutoSamples = this->Assess.AutoSamples;
+  st.Samples = this->Assess.Samples;
+  st.TargetError = this->Options.AutoSamples.TargetError;
   st.Width = this->W;
   st.Height = this->H;
   st.PerRank.assign(1, row);

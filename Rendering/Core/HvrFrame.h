@@ -30,6 +30,7 @@
 #ifndef HvrFrame_h
 #define HvrFrame_h
 
+#include "HvrAutoSamples.h"
 #include "HvrComm.h"
 #include "HvrSampler.h"
 #include "HvrStatistics.h"
@@ -45,7 +46,10 @@ namespace hvr
 struct FrameOptions
 {
   /// Samples per ray, early termination, brick sizes, depth limit (the frame sets the masks).
+  /// SamplesPerRay <= 0: chosen per frame from the scene for AutoSamples' target error
+  /// (HvrAutoSamples.h), the same on every rank.
   SamplerOptions Sampling;
+  AutoSamplesOptions AutoSamples;
   hvr::Mode Mode = Mode::Hybrid;
   /// Estimated samples above which a cell is large; < 0: automatic; +inf: none is large
   /// (identical to ObjectOrder); 0: every cell is large (pure image order). One rank: no cell
@@ -78,6 +82,9 @@ struct FrameResult
 struct Assessment
 {
   DepthSampling Depth; ///< the same on every rank
+  bool AutoSamples = false;
+  SampleChoice Samples; ///< with AutoSamples: what the scene asked for
+  SampleNeeds Needs;    ///< with AutoSamples: reduced over the ranks
 };
 
 struct Classification
@@ -143,6 +150,7 @@ private:
   void Fail(const std::string& message);
   std::function<bool(double)> SamplingProgress(double from, double to);
   void AgreeToStop();
+  int ChooseSamplesPerRay(double zmin, double zmax);
   void Reduce(double* values, int n, ReduceOp op);
   bool Exchange(const std::vector<Bytes>& out, std::vector<Bytes>& in, std::string& error);
   void Gather(const Bytes& mine, std::vector<Bytes>& all, int root);

@@ -140,6 +140,10 @@ nlohmann::ordered_json StatisticsJSON(const FrameStatistics& st)
   j["overlapping_partials"] = t.OverlappingPartials;
   j["image"] = { st.Width, st.Height };
   j["samples_per_ray"] = st.Depth.Count;
+  j["samples_auto"] = st.AutoSamples ? nlohmann::ordered_json{ { "target_error", st.TargetError },
+    { "bound", st.Samples.Bound },
+    { "estimated_error", st.Samples.EstimatedError } }
+                                     : nlohmann::ordered_json();
   j["depth_range"] = { st.Depth.Begin, st.Depth.Begin + st.Depth.Step * st.Depth.Count };
   j["mode"] = ModeName(st.Mode);
   j["integration"] = st.Integration == Integration::Exact ? "exact" : "sampled";
@@ -229,7 +233,9 @@ std::string StatisticsTable(const FrameStatistics& st)
     st.Height,
     st.Integration == Integration::Exact
       ? "exact integration"
-      : (std::to_string(st.Depth.Count) + " samples per ray").c_str(),
+      : (std::to_string(st.Depth.Count) + " samples per ray" +
+          (st.AutoSamples ? " (auto: " + st.Samples.Bound + ")" : std::string()))
+          .c_str(),
     ModeName(st.Mode),
     st.LoadImbalance);
   o << buf;

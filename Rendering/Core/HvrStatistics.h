@@ -4,6 +4,7 @@
 #ifndef HvrStatistics_h
 #define HvrStatistics_h
 
+#include "HvrAutoSamples.h"
 #include "HvrSampler.h"
 
 #include <nlohmann/json.hpp>
@@ -68,6 +69,9 @@ struct FrameStatistics
   double LoadImbalance = 1;     ///< slowest busy time / average busy time
   double StatisticsSeconds = 0; ///< this rank's time in the statistics step
   DepthSampling Depth;
+  bool AutoSamples = false; ///< samples per ray chosen from the scene (HvrAutoSamples.h)
+  SampleChoice Samples;     ///< with AutoSamples: the choice and what bounded it
+  double TargetError = 0;   ///< with AutoSamples
   int Width = 0, Height = 0;
 
   /// Sums over the ranks (PeakSampleBytes and the step times: the maximum).
@@ -81,7 +85,8 @@ struct FrameStatistics
 /// pieces (exact integration), segments, partials, exact_tests, terminated_rays,
 /// peak_sample_bytes, overlapping_partials, integration ("sampled" or "exact"),
 /// image [W, H],
-/// samples_per_ray, depth_range, mode, ranks, load_imbalance, bytes_sent, threshold (null:
+/// samples_per_ray, samples_auto (null for a fixed S, else {target_error, bound,
+/// estimated_error}), depth_range, mode, ranks, load_imbalance, bytes_sent, threshold (null:
 /// none), per_rank [{rank, phases {steps..., total}, busy_seconds, cells {total, small,
 /// large, culled}, samples, segments, partials_made, partials_sent, partials_received,
 /// large_cells_sent, large_cells_received, bytes_sent, bytes_received, owned_pixels}].
