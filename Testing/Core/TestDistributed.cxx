@@ -236,6 +236,73 @@ TEST(Distributed, SamePictureAsOneProcess)
   std::cout << "max channel difference to one process: " << worst * 255 << "/255\n";
 }
 
+TEST(Distributed, ExactModeSamePictureAsOneRank)
+{
+  // Integration::Exact split over 1..4 ranks (spatially, where rank boundaries cut rays
+  // between cells, and at random, where nearly every cell face along a ray is one), object
+  // order and hybrid (automatic threshold, every cell large, none): the rays' pieces on the
+  // ranks composite to the one-rank integral. Tolerance 2e-4 (1/20 of 1/255): partials travel
+  // with 16-bit fixed-point colour and opacity (HvrWire.h: 7.6e-6 each), and a ray of the
+  // random split has up to ~20 of them. Measured max 3.6e-5 (0.009/255).
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  auto f = [](double x, double y, double z)
+  { return 0.5 + 0.4 * std::sin(5 * x) * std::cos(4 * y) * std::sin(3 * z + 1); };
+  const OwnedMesh mesh = hvrtest::HexBlock(5, lo, hi, f);
+  const auto tf = RampTF(0.8f, 0.1f);
+  hvr::SamplerOptions so;
+  so.Integration = hvr::Integration::Exact;
+  so.SamplesPerRay = 64;
+  so.TileSize = 16;
+  so.TerminationOpacity = 2.f; // every piece of every ray on every rank
+  const double centre[3] = { 0.5, 0.5, 0.5 }, corner[3] = { 0.3, 0.35, 0.4 };
+  double worst = 0;
+  for (const hvr::Camera& cam : { Perspective(1.7, centre), Perspective(0.6, corner) })
+  {
+    hvr::View view;
+    ASSERT_TRUE(view.Set(cam, 56, 48));
+    hvr::FrameResult serial;
+    ASSERT_TRUE(hvr::RenderFrame(mesh.View(), view, tf, so, hvr::SequentialFor(), serial));
+    for (int n : { 1, 2, 3, 4 })
+    {
+      for (bool randomSplit : { false, true })
+      {
+        std::vector<OwnedMesh> pieces;
+        for (int r = 0; r < n; ++r)
+        {
+          pieces.push_back(Piece(
+            mesh,
+            [&](size_t t)
+            {
+              return randomSplit ? static_cast<int>((t * 2654435761u) % n) == r
+                                 : std::min(n - 1, static_cast<int>(CentroidX(mesh, t) * n)) == r;
+            },
+            31 + r));
+        }
+        for (double threshold : { -2.0, -1.0, 0.0, std::numeric_limits<double>::infinity() })
+        {
+          hvr::FrameOptions d;
+          d.Mode = threshold == -2.0 ? hvr::Mode::ObjectOrder : hvr::Mode::Hybrid;
+          d.Threshold = threshold == -2.0 ? -1.0 : threshold;
+          const RunResult run = Distributed(pieces, view, tf, so, d);
+          ASSERT_TRUE(run.Ok) << run.Errors[0];
+          // Not 0: a ray through a cell edge meets a neighbour of the cell it is in over a
+          // computed interval of ~1 float ulp (RasterizeCellExact has no margin), inside the
+          // other cell's piece; on another rank it becomes a partial that the compositor
+          // counts as overlapping (its start is before the end of the one around it). Seen
+          // once per frame here (n = 2, 4 random, n = 3 spatial; object order), never more.
+          EXPECT_LE(run.Overlaps, 1)
+            << "n=" << n << " random=" << randomSplit << " T=" << threshold;
+          const double diff = MaxDiff(run.Image, serial.RGBA);
+          worst = std::max(worst, diff);
+          EXPECT_LE(diff, 2e-4) << "n=" << n << " random=" << randomSplit << " T=" << threshold;
+        }
+      }
+    }
+  }
+  std::cout << "exact mode: max channel difference to one rank: " << worst << " (" << worst * 255
+            << "/255)\n";
+}
+
 TEST(Distributed, SeamsOnSamplePositionsAreTakenExactlyOnce)
 {
   // The aligned block of the sampler tests, split between ranks exactly on the internal face
