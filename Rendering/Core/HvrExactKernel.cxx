@@ -42,7 +42,11 @@ int64_t IntegrateRay(const TransferFunction& tf,
     const double front = ray.Front;
     const double stopT =
       stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
-    double T = ray.OpenT, R = ray.Open.R, G = ray.Open.G, B = ray.Open.B;
+    // The open partial's transmittance from the float that holds it better: 1 - A while
+    // T >= 1/2 (1 - T is exact there, and A keeps a small opacity that float(T) rounds to 1),
+    // else OpenT (where 1 - A would lose T's low bits).
+    double T = ray.OpenT >= 0.5f ? 1.0 - static_cast<double>(ray.Open.A) : ray.OpenT;
+    double R = ray.Open.R, G = ray.Open.G, B = ray.Open.B;
     // The pieces between the breakpoints the scalar crosses, in the ray's order.
     const double z0 = s.ZIn, z1 = s.ZOut, s0 = s.Value, ds = s.Slope;
     const double sEnd = s0 + ds * (z1 - z0);

@@ -471,6 +471,118 @@ TEST(Exact, MatchesBruteForceWithTheCameraInsideTheMesh)
 
 namespace
 {
+// ---- Analytic answers.
+
+// Length of the ray p(z) = O + z D inside the axis-aligned box, from view depth zstart on
+// (slabs), in world units.
+double BoxLength(const Ray& r, const double lo[3], const double hi[3], double zstart)
+{
+  double t0 = zstart, t1 = 1e300;
+  for (int i = 0; i < 3; ++i)
+  {
+    if (r.D[i] == 0)
+    {
+      if (r.O[i] <= lo[i] || r.O[i] >= hi[i])
+      {
+        return 0;
+      }
+      continue;
+    }
+    double ta = (lo[i] - r.O[i]) / r.D[i], tb = (hi[i] - r.O[i]) / r.D[i];
+    if (ta > tb)
+    {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t1 > t0 ? (t1 - t0) * std::sqrt(Dot(r.D, r.D)) : 0;
+}
+
+hvr::TransferFunction ConstantTF(double opacity, double unit, const double rgb[3])
+{
+  hvr::TransferFunction tf;
+  const std::vector<float> c = { float(rgb[0]), float(rgb[1]), float(rgb[2]) };
+  std::vector<float> table = c;
+  table.insert(table.end(), c.begin(), c.end());
+  EXPECT_TRUE(tf.Set(0, 1, table, { float(opacity), float(opacity) }, unit));
+  return tf;
+}
+} // namespace
+
+TEST(Exact, ConstantBlockIsBeerLambert)
+{
+  // tau constant: alpha = 1 - exp(-tau L) and colour c alpha over every ray, for tau L_max
+  // from 1e-9 to 1e4 (L_max the longest ray; the opacity 1 at u = L_max / (tau L_max) for
+  // the large ones). Tolerance 2e-6 alpha + 1e-6 tau: the float opacity carried from one
+  // segment to the next (a rounding of 6e-8 each, ~15 cells per ray) and the float image,
+  // and the float depths of the ray's ends (2.4e-7 at a depth ~3: an error of the length L
+  // that is relative 3e-5 for the shortest chords at the block's edges, so absolute in tau
+  // L). Before IntegrateRay carried the opacity as 1 - A, tau L = 1e-9 came out ~10 times too
+  // small (only the last segment's opacity survived the float transmittance).
+  const double lo[3] = { -0.6, -0.5, 2.2 }, hi[3] = { 0.55, 0.6, 3.1 };
+  const hvrtest::OwnedMesh mesh = hvrtest::HexBlock(
+    4, lo, hi, [](double, double, double) { return 0.5; }, true, 5);
+  hvr::Camera persp;
+  persp.Position[2] = 0;
+  persp.FocalPoint[2] = 1;
+  persp.ViewUp[0] = 0.2; // rays oblique to the faces
+  persp.ViewAngle = 34;
+  persp.Near = 0.1;
+  hvr::Camera ortho = persp;
+  ortho.Parallel = true;
+  ortho.ParallelScale = 0.7;
+  const double rgb[3] = { 1.0, 0.5, 0.25 };
+  double worst = 0;
+  for (const hvr::Camera& cam : { persp, ortho })
+  {
+    hvr::View view;
+    ASSERT_TRUE(view.Set(cam, 40, 36));
+    double lmax = 0;
+    for (int py = 0; py < 36; ++py)
+    {
+      for (int px = 0; px < 40; ++px)
+      {
+        lmax = std::max(lmax, BoxLength(PixelRay(cam, 40, 36, px, py), lo, hi, cam.Near));
+      }
+    }
+    for (double tauL : { 1e-9, 1e-6, 1e-3, 0.1, 1.0, 5.0, 30.0, 1e3, 1e4 })
+    {
+      // tau = a / u with a in (0, 1]
+      const double a = std::min(1.0, tauL), u = a * lmax / tauL, tau = a / u;
+      const hvr::TransferFunction tf = ConstantTF(a, u, rgb);
+      hvr::FrameResult res;
+      ASSERT_TRUE(hvr::RenderFrame(
+        mesh.View(), view, tf, Options(hvr::Integration::Exact, 64), hvr::ThreadFor(2), res))
+        << res.Error;
+      int inside = 0;
+      for (int py = 0; py < 36; ++py)
+      {
+        for (int px = 0; px < 40; ++px)
+        {
+          const double L = BoxLength(PixelRay(cam, 40, 36, px, py), lo, hi, cam.Near);
+          const double alpha = -std::expm1(-tau * L);
+          const float* p = &res.RGBA[4 * (py * 40 + px)];
+          inside += L > 0;
+          const double tol = 2e-6 * alpha + 1e-6 * tau;
+          const double err = std::fabs(p[3] - alpha);
+          worst = std::max(worst, err / tol);
+          ASSERT_LE(err, tol) << "tau L_max " << tauL << " pixel " << px << "," << py << " alpha "
+                              << p[3] << " expected " << alpha;
+          for (int c = 0; c < 3; ++c)
+          {
+            ASSERT_LE(std::fabs(p[c] - rgb[c] * alpha), tol) << tauL << " channel " << c;
+          }
+        }
+      }
+      EXPECT_GT(inside, 600);
+    }
+  }
+  std::printf("constant block: max opacity error %.2f of the tolerance\n", worst);
+}
+
+namespace
+{
 // One tet whose scalar is its world z (the vertices' z are floats, so the interpolated
 // scalar is z exactly), between z = 1 and 1.75.
 hvrtest::OwnedMesh RampTet()
@@ -617,6 +729,68 @@ std::vector<hvr::Partial> IntegrateCut(const hvr::TransferFunction& tf,
   return closed;
 }
 } // namespace
+
+TEST(ExactKernel, ConstantAttenuationFrom1e9To1e4InAnyNumberOfSegments)
+{
+  // alpha = 1 - exp(-tau L) and C = c alpha, with L the float depths' difference (the
+  // segments' ends are floats), relative to 1e-6 + 6e-8 n (float partials: a few roundings
+  // of 6e-8, and one per segment of the colour and opacity carried as floats; plus 2.2e-16
+  // per piece, the double transmittance's rounding near 1),
+  // for one ray cut into 1 to 300 segments: the opacity of the segments in front must not be
+  // lost to the float transmittance carried between segments (it was, below 6e-8 per
+  // segment: see the fix of IntegrateRay). Also very short segments (a few float ulps of the
+  // depth) and very long ones (depth 1e4 .. 3e4).
+  const double c[3] = { 0.9, 0.4, 0.2 };
+  struct Range
+  {
+    double Z0, Z1;
+  };
+  for (const Range& r : { Range{ 2.0, 3.5 }, Range{ 1.0, 1.0 + 3e-5 }, Range{ 1e4, 3e4 } })
+  {
+    for (int n : { 1, 3, 40, 300 })
+    {
+      // The length as the kernel sees it: the float depths of the ends.
+      const double L = static_cast<double>(static_cast<float>(r.Z1)) - static_cast<float>(r.Z0);
+      for (double tauL : { 1e-9, 1e-6, 1e-3, 0.1, 1.0, 10.0, 100.0, 1e4 })
+      {
+        const double tau = tauL / L;
+        if (tau > 1e6)
+        {
+          continue; // above the largest attenuation a transfer function gives (a = 1, u = 1e-6)
+        }
+        hvr::TransferFunction tf;
+        const std::vector<float> rgb = { float(c[0]), float(c[1]), float(c[2]) };
+        std::vector<float> table = rgb;
+        table.insert(table.end(), rgb.begin(), rgb.end());
+        ASSERT_TRUE(tf.Set(0, 1, table, { 1.f, 1.f }, 1 / tau));
+        hvr::RayState ray;
+        int64_t pieces = 0;
+        const auto closed = IntegrateCut(tf, r.Z0, r.Z1, 0.5, 0.5, n, 2.f, ray, pieces);
+        SCOPED_TRACE(testing::Message()
+          << "depths " << r.Z0 << ".." << r.Z1 << ", " << n << " segments, tau L " << tauL);
+        ASSERT_EQ(closed.size(), 1u);
+        int nonEmpty = 0; // the short range's segments are a few float ulps, some none
+        for (int i = 0; i < n; ++i)
+        {
+          nonEmpty += static_cast<float>(r.Z0 + (r.Z1 - r.Z0) * (i + 1) / n) >
+            static_cast<float>(r.Z0 + (r.Z1 - r.Z0) * i / n);
+        }
+        EXPECT_EQ(pieces, nonEmpty);
+        const double alpha = -std::expm1(-static_cast<double>(static_cast<float>(tau)) * L);
+        const hvr::Partial& p = closed[0];
+        // The colour and A are floats from one segment to the next: a rounding each.
+        // (and T, a double near 1, rounds to 1.1e-16 at each of the n pieces).
+        const double tol = (1e-6 + 6e-8 * n) * alpha + 2.2e-16 * n;
+        EXPECT_LE(std::fabs(p.A - alpha), tol) << p.A << " vs " << alpha;
+        EXPECT_LE(std::fabs(p.R - c[0] * alpha), tol);
+        EXPECT_LE(std::fabs(p.G - c[1] * alpha), tol);
+        EXPECT_LE(std::fabs(p.B - c[2] * alpha), tol);
+        EXPECT_EQ(p.ZStart, 0.f);
+        EXPECT_EQ(p.ZEnd, 1.f);
+      }
+    }
+  }
+}
 
 TEST(ExactKernel, NearlyConstantAttenuationTendsToTheConstantOne)
 {
