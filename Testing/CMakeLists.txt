@@ -244,6 +244,17 @@ if (MPIEXEC_EXECUTABLE)
     set_tests_properties(HybridVolume.MPI.SameImage.${_name} PROPERTIES LABELS mpi TIMEOUT 900
       RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
   endforeach ()
+  # The exact integration mode (and the sampled one beside it) on 1..4 ranks: the picture of
+  # one process in object order and hybrid mode.
+  foreach (_n 1 2 3 4)
+    add_test(NAME HybridVolume.MPI.Exact.${_n}
+      COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+        -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/exact-${_n}
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIExact.cmake")
+    set_tests_properties(HybridVolume.MPI.Exact.${_n} PROPERTIES LABELS mpi TIMEOUT 300
+      RUN_SERIAL ON)
+  endforeach ()
   # An abort on one rank (root or not) stops the frame on every rank without a hang, and the
   # next frame is whole (hybrid-render's hidden --test-abort-rank).
   foreach (_case "2|0" "3|1")
