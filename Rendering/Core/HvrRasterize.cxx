@@ -2,6 +2,8 @@
 
 #include "HvrRasterizeDetail.h"
 
+#include <limits>
+
 namespace hvr
 {
 namespace
@@ -137,7 +139,13 @@ void RasterizeCellExact(const View& view,
       {
         zOut = std::min<double>(zOut, lastDepth[local]);
       }
-      if (!(zIn < zOut))
+      // A piece of a few float ulps of depth is a ray through an edge or a vertex that the
+      // cell shares (length 0 in exact arithmetic, here rounding): left out, it costs less
+      // than the float depths' rounding, and kept, it would lie inside the pieces of the
+      // cells around the edge (an "overlapping" partial when they are on another rank).
+      const double sliver =
+        4.0 * std::numeric_limits<float>::epsilon() * std::max(std::fabs(zIn), std::fabs(zOut));
+      if (!(zOut - zIn > sliver))
       {
         continue;
       }

@@ -285,12 +285,10 @@ TEST(Distributed, ExactModeSamePictureAsOneRank)
           d.Threshold = threshold == -2.0 ? -1.0 : threshold;
           const RunResult run = Distributed(pieces, view, tf, so, d);
           ASSERT_TRUE(run.Ok) << run.Errors[0];
-          // Not 0: a ray through a cell edge meets a neighbour of the cell it is in over a
-          // computed interval of ~1 float ulp (RasterizeCellExact has no margin), inside the
-          // other cell's piece; on another rank it becomes a partial that the compositor
-          // counts as overlapping (its start is before the end of the one around it). Seen
-          // once per frame here (n = 2, 4 random, n = 3 spatial; object order), never more.
-          EXPECT_LE(run.Overlaps, 1)
+          // 0: a ray through a cell edge used to get a ~1-ulp piece in a neighbouring cell,
+          // inside the pieces around it, which on another rank made a partial counted as
+          // overlapping (once per frame here: n = 2, 4 random, n = 3 spatial, object order).
+          EXPECT_EQ(run.Overlaps, 0)
             << "n=" << n << " random=" << randomSplit << " T=" << threshold;
           const double diff = MaxDiff(run.Image, serial.RGBA);
           worst = std::max(worst, diff);
