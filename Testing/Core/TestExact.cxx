@@ -513,20 +513,20 @@ hvr::TransferFunction ConstantTF(double opacity, double unit, const double rgb[3
 TEST(Exact, ConstantBlockIsBeerLambert)
 {
   // tau constant: alpha = 1 - exp(-tau L) and colour c alpha over every ray, for tau L_max
-  // from 1e-9 to 1e4 (L_max the longest ray; the opacity 1 at u = L_max / (tau L_max) for
-  // the large ones). Tolerance 2e-6 alpha + 1e-6 tau: the float opacity carried from one
+  // from 1e-9 to 1e4 (L_max the longest ray; opacity a = min(1, tau L_max) per unit distance
+  // u = a L_max / (tau L_max)). Tolerance 2e-6 alpha + 1e-6 tau: the float opacity carried from one
   // segment to the next (a rounding of 6e-8 each, ~15 cells per ray) and the float image,
   // and the float depths of the ray's ends (2.4e-7 at a depth ~3: an error of the length L
   // that is relative 3e-5 for the shortest chords at the block's edges, so absolute in tau
-  // L). Before IntegrateRay carried the opacity as 1 - A, tau L = 1e-9 came out ~10 times too
-  // small (only the last segment's opacity survived the float transmittance).
+  // L). Before IntegrateRay carried the opacity as 1 - A, tau L = 1e-9 came out low (16% at
+  // the first pixel that failed: the float transmittance kept only the last segments').
   const double lo[3] = { -0.6, -0.5, 2.2 }, hi[3] = { 0.55, 0.6, 3.1 };
   const hvrtest::OwnedMesh mesh = hvrtest::HexBlock(
     4, lo, hi, [](double, double, double) { return 0.5; }, true, 5);
   hvr::Camera persp;
   persp.Position[2] = 0;
   persp.FocalPoint[2] = 1;
-  persp.ViewUp[0] = 0.2; // rays oblique to the faces
+  persp.ViewUp[0] = 0.2; // the view rolled against the block's faces
   persp.ViewAngle = 34;
   persp.Near = 0.1;
   hvr::Camera ortho = persp;
