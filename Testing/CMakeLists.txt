@@ -78,6 +78,8 @@ foreach (_bad
     "BadExchange|--dataset;enzo;--exchange;tcp|--exchange: expected mpi or pairwise"
     "BadImageType|--dataset;enzo;--output;out.gif|unknown image type of 'out.gif'"
     "MissingOutputFolder|--dataset;enzo;--cells;2000;--size;16x16;--output;/nonexistent/dir/x.png|--output: the folder '/nonexistent/dir' does not exist"
+    "BadTargetError|--dataset;enzo;--samples;auto;--target-error;2/1|--target-error: expected a value in"
+    "BadStudy|--dataset;enzo;--accuracy-study;exact,fast|--accuracy-study: expected a comma-separated list"
     "MissingStatsFolder|--dataset;enzo;--cells;2000;--size;16x16;--stats;/nonexistent/dir/s.json|--stats: the folder '/nonexistent/dir' does not exist")
   string(REPLACE "|" ";" _parts "${_bad}")
   list(GET _parts 0 _name)
@@ -90,6 +92,13 @@ foreach (_bad
   set_tests_properties(HybridVolume.CLI.${_name}.Message PROPERTIES
     PASS_REGULAR_EXPRESSION "${_regex}" LABELS cli)
 endforeach ()
+# The speed-accuracy study of a scene: the exact row has no error, the automatic one says what
+# bounded its samples.
+add_test(NAME HybridVolume.CLI.AccuracyStudy
+  COMMAND hybrid-render --dataset enzo --cells 5000 --size 48x40 --threads 2 --samples auto
+    --accuracy-study exact,auto,32)
+set_tests_properties(HybridVolume.CLI.AccuracyStudy PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "exact +[0-9]+ +exact integration +[0-9.]+ +0.000 +0.000 +100.00%.*auto +[0-9]+ +(transfer function|opacity|jumps|minimum)")
 add_test(NAME HybridVolume.CLI.Render
   COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DOUT=${_hvr_out}
     -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
