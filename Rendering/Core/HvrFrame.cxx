@@ -224,7 +224,7 @@ void Frame::AssessCells()
   this->Assess.AutoSamples = false;
   this->Assess.Depth = MakeDepthSampling(r[0],
     -r[1],
-    this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay(r[0], -r[1])
+    this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay()
                                                   : o.Sampling.SamplesPerRay);
   if (o.Progress)
   {
@@ -232,7 +232,7 @@ void Frame::AssessCells()
   }
 }
 
-int Frame::ChooseSamplesPerRay(double zmin, double zmax)
+int Frame::ChooseSamplesPerRay()
 {
   // Collective: every rank gets here (the ranks agreed on SamplesPerRay <= 0).
   Assessment& a = this->Assess;
@@ -244,9 +244,69 @@ int Frame::ChooseSamplesPerRay(double zmin, double zmax)
     a.Samples.Bound = "exact integration";
     return a.Samples.Samples;
   }
-  MeasureSampleNeeds(*this->Mesh, *this->V, *this->TF, this->Cells, *this->For, a.Needs);
-  ReduceSampleNeeds(a.Needs, [this](double* v, int n, ReduceOp op) { this->Reduce(v, n, op); });
-  a.Samples = ChooseSamples(a.Needs, *this->V, zmin, zmax, this->Options.AutoSamples);
+  // Three pilot frames on a lattice of blocks, collected on rank 0, which chooses.
+  const AutoSamplesOptions& ao = this->Options.AutoSamples;
+  const TileGrid grid = MakeTileGrid(this->W, this->H, TileEdge(this->Options.Sampling.TileSize));
+  const std::vector<uint8_t> blocks = PilotBlocks(grid.NX, grid.NY, ao.PilotStride);
+  FrameOptions po = this->Options;
+  po.Mode = Mode::ObjectOrder;
+  po.CollectRank = 0;
+  po.Progress = nullptr;
+  po.Abort = nullptr;
+  po.OnlyBlocks = &blocks;
+  po.Sampling.TerminationOpacity = 2.f; // the whole integral: termination is not an error
+  if (!this->Pilot)
+  {
+    this->Pilot.reset(new Frame);
+  }
+  FrameResult pilots[3];
+  const int samples[3] = { 512, ao.PilotSamples[0], ao.PilotSamples[1] };
+  bool ok = true;
+  for (int i = 0; i < 3; ++i)
+  {
+    po.Sampling.Integration = i == 0 ? Integration::Exact : Integration::Sampled;
+    po.Sampling.SamplesPerRay = std::max(1, samples[i]);
+    ok = this->Pilot->Render(
+           *this->Mesh, *this->V, *this->TF, po, *this->Comm, *this->For, pilots[i]) &&
+      ok;
+  }
+  double choice[6] = { 0, 0, 0, 0, 0, 0 };
+  if (this->Rank == 0 && ok)
+  {
+    a.Samples = ChooseFromPilots(pilots[0].RGBA, pilots[1].RGBA, pilots[2].RGBA, ao);
+    const char* bounds[] = { "target error", "minimum", "maximum", "no visible cells" };
+    int code = 0;
+    while (code < 3 && a.Samples.Bound != bounds[code])
+    {
+      ++code;
+    }
+    choice[0] = a.Samples.Samples;
+    choice[1] = code;
+    choice[2] = a.Samples.EstimatedError;
+    choice[3] = a.Samples.Order;
+    choice[4] = a.Samples.PilotErrors[0];
+    choice[5] = a.Samples.PilotErrors[1];
+  }
+  this->Reduce(choice, 6, ReduceOp::Max); // the root's choice on every rank
+  if (!ok || !(choice[0] >= 1))
+  {
+    this->Fail("the pilot frames of the automatic samples per ray failed");
+    a.Samples.Samples = std::max(1, ao.MinSamples);
+    return a.Samples.Samples;
+  }
+  const char* bounds[] = { "target error", "minimum", "maximum", "no visible cells" };
+  a.Samples.Samples = static_cast<int>(choice[0]);
+  a.Samples.Bound = bounds[std::min(3, static_cast<int>(choice[1]))];
+  a.Samples.EstimatedError = choice[2];
+  a.Samples.Order = choice[3];
+  a.Samples.PilotErrors[0] = choice[4];
+  a.Samples.PilotErrors[1] = choice[5];
+  int pilot = 0;
+  for (uint8_t b : blocks)
+  {
+    pilot += b ? 1 : 0;
+  }
+  a.Samples.PilotShare = blocks.empty() ? 0.0 : static_cast<double>(pilot) / blocks.size();
   return a.Samples.Samples;
 }
 
@@ -366,7 +426,7 @@ void Frame::SampleSmallCells()
   const StepTimer timer(*this, Step::SampleSmallCells);
   SamplerOptions so = this->Options.Sampling;
   so.CellMask = this->Classify.Large ? &this->Classify.Small : nullptr;
-  so.TileMask = nullptr;
+  so.TileMask = this->Options.OnlyBlocks;
   const std::function<bool(double)> progress = this->SamplingProgress(0.05, 0.65);
   so.Progress = &progress;
   SampleStats ss;

@@ -38,6 +38,7 @@
 #include "HvrWire.h"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct FrameOptions
   /// (HvrAutoSamples.h), the same on every rank.
   SamplerOptions Sampling;
   AutoSamplesOptions AutoSamples;
+  /// Optional, one byte per TileSize block of the image (row-major): only the blocks with a
+  /// non-zero byte are rendered (the pilot frames of AutoSamples); the others stay empty.
+  const std::vector<uint8_t>* OnlyBlocks = nullptr;
   hvr::Mode Mode = Mode::Hybrid;
   /// Estimated samples above which a cell is large; < 0: automatic; +inf: none is large
   /// (identical to ObjectOrder); 0: every cell is large (pure image order). One rank: no cell
@@ -83,8 +87,7 @@ struct Assessment
 {
   DepthSampling Depth; ///< the same on every rank
   bool AutoSamples = false;
-  SampleChoice Samples; ///< with AutoSamples: what the scene asked for
-  SampleNeeds Needs;    ///< with AutoSamples: reduced over the ranks
+  SampleChoice Samples; ///< with AutoSamples: what the pilot frames measured
 };
 
 struct Classification
@@ -150,7 +153,7 @@ private:
   void Fail(const std::string& message);
   std::function<bool(double)> SamplingProgress(double from, double to);
   void AgreeToStop();
-  int ChooseSamplesPerRay(double zmin, double zmax);
+  int ChooseSamplesPerRay();
   void Reduce(double* values, int n, ReduceOp op);
   bool Exchange(const std::vector<Bytes>& out, std::vector<Bytes>& in, std::string& error);
   void Gather(const Bytes& mine, std::vector<Bytes>& all, int root);
@@ -185,6 +188,7 @@ private:
   std::vector<Partial> OwnPartials;
   TileImage OwnTile;
   std::vector<Bytes> Outbox, Inbox;
+  std::unique_ptr<Frame> Pilot; // the pilot frames of automatic samples per ray
 };
 
 /// One process: a Frame on a one-rank communicator.

@@ -140,10 +140,17 @@ nlohmann::ordered_json StatisticsJSON(const FrameStatistics& st)
   j["overlapping_partials"] = t.OverlappingPartials;
   j["image"] = { st.Width, st.Height };
   j["samples_per_ray"] = st.Depth.Count;
-  j["samples_auto"] = st.AutoSamples ? nlohmann::ordered_json{ { "target_error", st.TargetError },
-    { "bound", st.Samples.Bound },
-    { "estimated_error", st.Samples.EstimatedError } }
-                                     : nlohmann::ordered_json();
+  j["samples_auto"] = nlohmann::ordered_json();
+  if (st.AutoSamples)
+  {
+    const SampleChoice& c = st.Samples;
+    j["samples_auto"] = { { "target_error", st.TargetError },
+      { "bound", c.Bound },
+      { "estimated_error", c.EstimatedError },
+      { "order", c.Order },
+      { "pilot_errors", { c.PilotErrors[0], c.PilotErrors[1] } },
+      { "pilot_share", c.PilotShare } };
+  }
   j["depth_range"] = { st.Depth.Begin, st.Depth.Begin + st.Depth.Step * st.Depth.Count };
   j["mode"] = ModeName(st.Mode);
   j["integration"] = st.Integration == Integration::Exact ? "exact" : "sampled";

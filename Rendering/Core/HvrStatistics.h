@@ -70,7 +70,7 @@ struct FrameStatistics
   double StatisticsSeconds = 0; ///< this rank's time in the statistics step
   DepthSampling Depth;
   bool AutoSamples = false; ///< samples per ray chosen from the scene (HvrAutoSamples.h)
-  SampleChoice Samples;     ///< with AutoSamples: the choice and what bounded it
+  SampleChoice Samples;     ///< with AutoSamples: the choice and what set it
   double TargetError = 0;   ///< with AutoSamples
   int Width = 0, Height = 0;
 
@@ -86,10 +86,11 @@ struct FrameStatistics
 /// peak_sample_bytes, overlapping_partials, integration ("sampled" or "exact"),
 /// image [W, H],
 /// samples_per_ray, samples_auto (null for a fixed S, else {target_error, bound,
-/// estimated_error}), depth_range, mode, ranks, load_imbalance, bytes_sent, threshold (null:
-/// none), per_rank [{rank, phases {steps..., total}, busy_seconds, cells {total, small,
-/// large, culled}, samples, segments, partials_made, partials_sent, partials_received,
-/// large_cells_sent, large_cells_received, bytes_sent, bytes_received, owned_pixels}].
+/// estimated_error, order, pilot_errors, pilot_share}), depth_range, mode, ranks, load_imbalance,
+/// bytes_sent, threshold (null: none), per_rank [{rank, phases {steps..., total}, busy_seconds,
+/// cells {total, small, large, culled}, samples, segments, partials_made, partials_sent,
+/// partials_received, large_cells_sent, large_cells_received, bytes_sent, bytes_received,
+/// owned_pixels}].
 nlohmann::ordered_json StatisticsJSON(const FrameStatistics& stats);
 
 /// Per-rank text table (one column per rank) of the steps and counters, the load imbalance
