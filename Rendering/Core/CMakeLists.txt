@@ -7,6 +7,7 @@ set(_hvr_core_sources
   HvrExactIntegral.cxx
   HvrExactKernel.cxx
   HvrFrame.cxx
+  HvrInteractive.cxx
   HvrParallel.cxx
   HvrPredicates.cxx
   HvrRasterize.cxx

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(HybridVolumeCoreTests
   TestDistributed.cxx
   TestExactIntegral.cxx
+  TestInteractive.cxx
   TestKernels.cxx
   TestPartials.cxx
   TestPredicates.cxx
