@@ -8,6 +8,8 @@
 #include "vtkRenderer.h"
 #include "vtkVolumeProperty.h"
 
+#include "HvrInteractive.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -418,10 +420,18 @@ bool HvrDepthLimitFromZBuffer(vtkRenderer* ren,
   {
     return false;
   }
-  depths.resize(static_cast<size_t>(width) * height);
-  if (!window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, depths.data()))
+  std::vector<float> full(static_cast<size_t>(width) * height);
+  if (!window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, full.data()))
   {
     return false;
+  }
+  if (view.Width() == width && view.Height() == height)
+  {
+    depths.swap(full);
+  }
+  else
+  {
+    hvr::PointSampleImage(full, width, height, view.Width(), view.Height(), depths);
   }
   for (float& z : depths)
   {

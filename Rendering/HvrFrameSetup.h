@@ -63,7 +63,9 @@ void HvrTransferFunctionFromProperty(vtkVolumeProperty* property,
   hvr::TransferFunction& tf);
 
 /// View depths of the opaque geometry in the renderer's z-buffer over the viewport (x0, y0,
-/// width, height) as seen by `view` (infinity where nothing was drawn), into `depths`.
+/// width, height) as seen by `view` (infinity where nothing was drawn), into `depths`: one
+/// per pixel of the view's image, which may be coarser than the viewport (an image sample
+/// distance above 1: each ray takes the depth of the viewport pixel under its centre).
 /// Returns false (and leaves depths alone) if the z-buffer cannot be read.
 bool HvrDepthLimitFromZBuffer(vtkRenderer* ren,
   int x0,

@@ -34,7 +34,11 @@ const char* const QuadFS = "//VTK::System::Dec\n"
 HvrImageDraw::HvrImageDraw() = default;
 HvrImageDraw::~HvrImageDraw() = default;
 
-bool HvrImageDraw::Draw(vtkRenderer* ren, int width, int height, const unsigned char* rgba)
+bool HvrImageDraw::Draw(vtkRenderer* ren,
+  int width,
+  int height,
+  const unsigned char* rgba,
+  bool smooth)
 {
   auto* win = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
   if (!win || width <= 0 || height <= 0 || !rgba)
@@ -43,8 +47,9 @@ bool HvrImageDraw::Draw(vtkRenderer* ren, int width, int height, const unsigned 
   }
   vtkOpenGLState* state = win->GetState();
   this->Texture->SetContext(win);
-  this->Texture->SetMinificationFilter(vtkTextureObject::Nearest);
-  this->Texture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  const int filter = smooth ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+  this->Texture->SetMinificationFilter(filter);
+  this->Texture->SetMagnificationFilter(filter);
   this->Texture->SetWrapS(vtkTextureObject::ClampToEdge);
   this->Texture->SetWrapT(vtkTextureObject::ClampToEdge);
   if (!this->Texture->Create2DFromRaw(static_cast<unsigned int>(width),

@@ -19,8 +19,14 @@ public:
   HvrImageDraw();
   ~HvrImageDraw();
   /// Blends `rgba` (width x height, row 0 at the bottom) over the viewport with
-  /// premultiplied "over"; no depth test, no depth writes. False when no OpenGL window.
-  bool Draw(vtkRenderer* ren, int width, int height, const unsigned char* rgba);
+  /// premultiplied "over"; no depth test, no depth writes. An image smaller than the
+  /// viewport (a reduced interactive frame) is stretched over it: texel by texel (nearest),
+  /// or interpolated bilinearly with `smooth`. False when no OpenGL window.
+  bool Draw(vtkRenderer* ren,
+    int width,
+    int height,
+    const unsigned char* rgba,
+    bool smooth = false);
   void ReleaseGraphicsResources(vtkWindow* w);
 
 private:

@@ -17,6 +17,7 @@
 
 #include "HvrControllerCommunicator.h"
 #include "HvrFrame.h"
+#include "HvrFrameQuality.h"
 #include "HvrFrameSetup.h"
 #include "HvrImageDraw.h"
 #include "HvrInputMesh.h"
@@ -157,14 +158,25 @@ std::string SummaryLine(const nlohmann::ordered_json& j)
     ranks,
     ranks > 1 ? "ranks" : "rank",
     j["load_imbalance"].get<double>());
-  return std::string(line) + (j.value("aborted", false) ? ", aborted" : "");
+  std::string out = line;
+  if (j.value("interactive", false))
+  {
+    std::snprintf(line,
+      sizeof(line),
+      ", interactive (1 ray per %.2f pixels across)",
+      j["image_sample_distance"].get<double>());
+    out += line;
+  }
+  return out + (j.value("aborted", false) ? ", aborted" : "");
 }
 } // namespace
 
 /// What one frame is rendered with (the result of SetUpFrame).
 struct vtkHybridUnstructuredVolumeMapper::FrameSetup
 {
-  int Width = 0, Height = 0;
+  int Width = 0, Height = 0;                 ///< the image rendered
+  int ViewportWidth = 0, ViewportHeight = 0; ///< the viewport it is drawn over
+  HvrFrameQuality Quality;
   hvr::View View;
   hvr::FrameOptions Options;
 };
@@ -180,6 +192,9 @@ struct vtkHybridUnstructuredVolumeMapper::Internals
   std::vector<float> DepthLimit;
   double DrawSeconds = 0;
   double FrameSeconds = 0;
+  HvrFrameQuality Quality; ///< of the frame being rendered
+  int Viewport[2] = { 0, 0 };
+  hvr::FrameCost LastCost; ///< of the last frame that ran to its end
   int Threads = 0;
   std::string Backend;
   std::string Exchange = "none"; ///< "mpi", "pairwise" or "none" (one process)
@@ -291,6 +306,34 @@ bool vtkHybridUnstructuredVolumeMapper::GetLastFrameAborted()
   return !this->Internal->JSON.empty() && this->Internal->Result.Aborted;
 }
 
+bool vtkHybridUnstructuredVolumeMapper::GetLastFrameInteractive()
+{
+  return !this->Internal->JSON.empty() && this->Internal->Quality.Interactive;
+}
+
+double vtkHybridUnstructuredVolumeMapper::GetLastImageSampleDistance()
+{
+  return this->Internal->Quality.ImageSampleDistance;
+}
+
+HvrFrameQuality vtkHybridUnstructuredVolumeMapper::ChooseFrameQuality(vtkRenderer* ren,
+  bool parallel)
+{
+  HvrQualitySettings q;
+  q.SamplesPerRay = this->SamplesPerRay;
+  q.ImageSampleDistance = this->ImageSampleDistance;
+  q.AutoAdjustSampleDistances = this->AutoAdjustSampleDistances;
+  q.MinimumImageSampleDistance = this->MinimumImageSampleDistance;
+  q.MaximumImageSampleDistance = this->MaximumImageSampleDistance;
+  q.InteractiveUpdateRate = this->InteractiveUpdateRate;
+  q.InteractiveSamplesPerRay = this->InteractiveSamplesPerRay;
+  q.InteractiveFrameTime = this->InteractiveFrameTime;
+  vtkRenderWindow* window = ren->GetRenderWindow();
+  const double rate = window ? window->GetDesiredUpdateRate() : 0.0;
+  return HvrChooseFrameQuality(
+    q, rate, this->Internal->LastCost, parallel ? this->Controller : nullptr);
+}
+
 void vtkHybridUnstructuredVolumeMapper::GetLastImage(vtkFloatArray* out)
 {
   if (!out)
@@ -379,7 +422,9 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (this->RunFrame(setup, parallel))
   {
     // An aborted frame has no image: nothing is drawn, and it is reported as aborted.
-    this->DrawImage(ren, setup.Width, setup.Height);
+    // A reduced image is stretched bilinearly where this rank draws the whole picture; in
+    // parallel each rank draws only its tiles, which filtering would blend across.
+    this->DrawImage(ren, setup.Width, setup.Height, !parallel);
     this->ReportFrame(tStart);
   }
   progress(1.0);
@@ -392,7 +437,13 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
 {
   Internals& in = *this->Internal;
   int x0 = 0, y0 = 0;
-  ren->GetTiledSizeAndOrigin(&s.Width, &s.Height, &x0, &y0);
+  ren->GetTiledSizeAndOrigin(&s.ViewportWidth, &s.ViewportHeight, &x0, &y0);
+  s.Quality = this->ChooseFrameQuality(ren, parallel); // collective in parallel
+  s.Width = hvr::ReducedImageSize(s.ViewportWidth, s.Quality.ImageSampleDistance);
+  s.Height = hvr::ReducedImageSize(s.ViewportHeight, s.Quality.ImageSampleDistance);
+  in.Quality = s.Quality;
+  in.Viewport[0] = s.ViewportWidth;
+  in.Viewport[1] = s.ViewportHeight;
   // The camera's own matrices for this tile of the viewport; the z-buffer is converted with
   // this rank's projection as it is.
   HvrCameraMatrices matrices;
@@ -422,10 +473,10 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
   if (parallel)
   {
     double agree[11] = { viewOk ? 1.0 : 0.0,
-      static_cast<double>(s.Width),
-      -static_cast<double>(s.Width),
-      static_cast<double>(s.Height),
-      -static_cast<double>(s.Height),
+      static_cast<double>(s.ViewportWidth),
+      -static_cast<double>(s.ViewportWidth),
+      static_cast<double>(s.ViewportHeight),
+      -static_cast<double>(s.ViewportHeight),
       depth[0],
       -depth[1],
       viewOk ? -depth[0] : VTK_DOUBLE_MAX,
@@ -483,7 +534,7 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
     this->IntegrationMode == EXACT,
     in.TF);
   hvr::FrameOptions& o = s.Options;
-  o.Sampling.SamplesPerRay = this->SamplesPerRay;
+  o.Sampling.SamplesPerRay = s.Quality.SamplesPerRay;
   o.Sampling.TerminationOpacity = static_cast<float>(
     this->EarlyRayTerminationOpacity >= 1.0 ? 2.0 : this->EarlyRayTerminationOpacity);
   o.Sampling.TileSize = this->TileSize;
@@ -491,7 +542,7 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
   o.Sampling.Integration =
     this->IntegrationMode == EXACT ? hvr::Integration::Exact : hvr::Integration::Sampled;
   if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 &&
-    HvrDepthLimitFromZBuffer(ren, x0, y0, s.Width, s.Height, zview, in.DepthLimit))
+    HvrDepthLimitFromZBuffer(ren, x0, y0, s.ViewportWidth, s.ViewportHeight, zview, in.DepthLimit))
   {
     o.Sampling.DepthLimit = in.DepthLimit.data();
   }
@@ -571,7 +622,10 @@ bool vtkHybridUnstructuredVolumeMapper::RunFrame(const FrameSetup& s, bool paral
   return true;
 }
 
-void vtkHybridUnstructuredVolumeMapper::DrawImage(vtkRenderer* ren, int width, int height)
+void vtkHybridUnstructuredVolumeMapper::DrawImage(vtkRenderer* ren,
+  int width,
+  int height,
+  bool smooth)
 {
   // Premultiplied colours over what is drawn. Occlusion by opaque geometry is already in the
   // image (the rays stopped at the z-buffer), so it is blended without a depth test.
@@ -587,7 +641,8 @@ void vtkHybridUnstructuredVolumeMapper::DrawImage(vtkRenderer* ren, int width, i
   }
   if (src.size() == n && !ren->GetRenderWindow()->GetAbortRender())
   {
-    in.Display.Draw(ren, width, height, in.Image.data());
+    const bool reduced = width != in.Viewport[0] || height != in.Viewport[1];
+    in.Display.Draw(ren, width, height, in.Image.data(), smooth && reduced);
   }
   in.DrawSeconds = Now() - t0;
 }
@@ -609,6 +664,13 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
   frame["smp_backend"] = in.Backend;
   frame["exchange"] = in.Exchange;
   frame["aborted"] = in.Result.Aborted;
+  frame["interactive"] = in.Quality.Interactive;
+  frame["image_sample_distance"] = in.Quality.ImageSampleDistance;
+  frame["viewport"] = { in.Viewport[0], in.Viewport[1] };
+  if (!in.Result.Aborted)
+  {
+    in.LastCost = hvr::FrameCostFromStatistics(frame, in.Quality.ImageSampleDistance);
+  }
   in.JSON = frame.dump(2) + "\n";
   in.Table = SummaryTable(frame);
   in.ParallelTable = hvr::StatisticsTable(in.Result.Stats);
@@ -641,6 +703,13 @@ void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SamplesPerRay: " << this->SamplesPerRay << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "InteractiveUpdateRate: " << this->InteractiveUpdateRate << "\n";
+  os << indent << "InteractiveSamplesPerRay: " << this->InteractiveSamplesPerRay << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "InteractiveFrameTime: " << this->InteractiveFrameTime << "\n";
   os << indent << "VectorMode: " << this->VectorMode << "\n";
   os << indent << "VectorComponent: " << this->VectorComponent << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";

@@ -109,6 +109,7 @@
 
 class vtkFloatArray;
 class vtkMultiProcessController;
+struct HvrFrameQuality;
 
 class HYBRIDVOLUMERENDERING_EXPORT vtkHybridUnstructuredVolumeMapper
   : public vtkUnstructuredGridVolumeMapper
@@ -128,6 +129,59 @@ public:
    */
   vtkSetClampMacro(SamplesPerRay, int, 1, 1000000);
   vtkGetMacro(SamplesPerRay, int);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels between neighbouring rays (VTK's ray-cast convention): 1 (default) casts a ray
+   * per pixel, 2 one per 2 x 2 pixels, and so on; the image of ceil(W / d) x ceil(H / d)
+   * pixels covers the same view (window centre, tiles of a large image, off-axis projections
+   * included) and is drawn stretched over the viewport (bilinear on one process, nearest in
+   * parallel, where each rank draws only its own tiles). Used by still renders, and by
+   * interactive ones as the finest distance. Range [1, 64].
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 64.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Interactive renders: a render is interactive when the render window's DesiredUpdateRate
+   * is at least InteractiveUpdateRate (default 1, vtkSmartVolumeMapper's rule: VTK's
+   * interactor asks for 15 frames a second while the user drags and 0.0001 after, ParaView's
+   * interactive renders for 5 and its still renders 0.002). An interactive render takes
+   * InteractiveSamplesPerRay (default 128, never more than SamplesPerRay) and, with
+   * AutoAdjustSampleDistances (default on), the image sample distance in
+   * [max(MinimumImageSampleDistance, ImageSampleDistance), MaximumImageSampleDistance]
+   * (defaults 1 and 8) at which the last frame, scaled by its number of rays, would take
+   * InteractiveFrameTime seconds (default 0: 1 / DesiredUpdateRate, 0.2 s in ParaView);
+   * without it, ImageSampleDistance. The first interactive render after still ones starts
+   * from the last still frame's cost, later ones from their own. In parallel the ranks agree
+   * on the choice (every rank renders the same image size and samples).
+   */
+  vtkSetClampMacro(InteractiveUpdateRate, double, 1.0e-10, 1.0e10);
+  vtkGetMacro(InteractiveUpdateRate, double);
+  vtkSetClampMacro(InteractiveSamplesPerRay, int, 1, 1000000);
+  vtkGetMacro(InteractiveSamplesPerRay, int);
+  vtkSetMacro(AutoAdjustSampleDistances, bool);
+  vtkGetMacro(AutoAdjustSampleDistances, bool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, bool);
+  vtkSetClampMacro(MinimumImageSampleDistance, double, 1.0, 64.0);
+  vtkGetMacro(MinimumImageSampleDistance, double);
+  vtkSetClampMacro(MaximumImageSampleDistance, double, 1.0, 64.0);
+  vtkGetMacro(MaximumImageSampleDistance, double);
+  vtkSetClampMacro(InteractiveFrameTime, double, 0.0, 1.0e6);
+  vtkGetMacro(InteractiveFrameTime, double);
+  ///@}
+
+  ///@{
+  /**
+   * Whether the last render was interactive, and the image sample distance it used (also in
+   * the statistics: "interactive", "image_sample_distance"; "image" is the size rendered,
+   * "viewport" the size drawn).
+   */
+  bool GetLastFrameInteractive();
+  double GetLastImageSampleDistance();
   ///@}
 
   ///@{
@@ -236,7 +290,8 @@ public:
    * exchange_partials, composite, collect, statistics, then draw), prepare_seconds (input
    * conversion, only when the input changed), cells {total, culled_frustum, culled_opacity,
    * invalid, visible, small, large, sampled}, samples, segments, partials, exact_tests,
-   * terminated_rays, peak_sample_bytes, image [W, H], samples_per_ray, depth_range, mode,
+   * terminated_rays, peak_sample_bytes, image [W, H] (rendered), viewport [W, H] (drawn over),
+   * interactive, image_sample_distance, samples_per_ray, depth_range, mode,
    * ranks, load_imbalance, bytes_sent, threshold, per_rank [...] (every rank's steps and
    * counters, the paper's Table 3), threads, smp_backend, exchange ("mpi" or "pairwise": how
    * the ranks' messages travelled, see ExchangeThroughMPI; "none" on one process), aborted
@@ -392,6 +447,13 @@ protected:
   ~vtkHybridUnstructuredVolumeMapper() override;
 
   int SamplesPerRay = 512;
+  double ImageSampleDistance = 1;
+  double InteractiveUpdateRate = 1;
+  int InteractiveSamplesPerRay = 128;
+  bool AutoAdjustSampleDistances = true;
+  double MinimumImageSampleDistance = 1;
+  double MaximumImageSampleDistance = 8;
+  double InteractiveFrameTime = 0;
   int VectorMode = DISABLED;
   int VectorComponent = 0;
   double EarlyRayTerminationOpacity = 0.999;
@@ -418,7 +480,9 @@ private:
   struct FrameSetup;
   bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, bool parallel, FrameSetup& setup);
   bool RunFrame(const FrameSetup& setup, bool parallel);
-  void DrawImage(vtkRenderer* ren, int width, int height);
+  void DrawImage(vtkRenderer* ren, int width, int height, bool smooth);
+  /** Still or interactive, image sample distance, samples (collective in parallel). */
+  HvrFrameQuality ChooseFrameQuality(vtkRenderer* ren, bool parallel);
   void ReportFrame(double startSeconds);
 
   struct Internals;

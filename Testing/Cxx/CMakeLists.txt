@@ -9,7 +9,8 @@ set(_hvr_vtk_tests
   TestVTKIntegratorConventions
   TestThreads
   TestCameraProjections
-  TestProgressAndAbort)
+  TestProgressAndAbort
+  TestInteractiveRendering)
 set(_hvr_test_sources)
 foreach (_t IN LISTS _hvr_vtk_tests)
   list(APPEND _hvr_test_sources ${_t}.cxx)
