@@ -144,9 +144,41 @@
                          number_of_elements="1" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="8192" />
         <Documentation>
-          Samples per ray of interactive (level-of-detail) renders, e.g. while rotating.
+          Samples per ray of interactive renders (while rotating, panning or zooming; at
+          most Samples Per Ray). The still render when the interaction ends takes all.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="HybridInteractiveImageReduction"
+                         command="SetInteractiveImageReduction"
+                         label="Interactive Image Reduction" default_values="1"
+                         number_of_elements="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          While interacting, render fewer rays (one per 2 x 2 pixels, 3 x 3, ...) chosen from
+          the last frame's time so that a frame takes about the Interactive Frame Time, and
+          stretch the image over the view; the still render when the interaction ends is
+          full resolution. Off: interactive renders are full resolution.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="HybridMaximumImageReduction"
+                            command="SetMaximumImageReduction"
+                            label="Maximum Image Reduction" default_values="8"
+                            number_of_elements="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="64" />
+        <Documentation>
+          The coarsest interactive image: at most one ray per this many pixels across.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="HybridInteractiveFrameTime"
+                            command="SetInteractiveFrameTime"
+                            label="Interactive Frame Time" default_values="0"
+                            number_of_elements="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="10" />
+        <Documentation>
+          Seconds an interactive frame should take (0: the view's interactive rate, 5
+          frames a second, i.e. 0.2 s).
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HybridAutomaticThreshold" command="SetAutomaticThreshold"
                          label="Automatic Cell Size Threshold" default_values="1"
                          number_of_elements="1">
@@ -222,6 +254,9 @@
             <Property name="HybridIntegration" />
             <Property name="HybridSamplesPerRay" />
             <Property name="HybridInteractiveSamplesPerRay" />
+            <Property name="HybridInteractiveImageReduction" />
+            <Property name="HybridMaximumImageReduction" />
+            <Property name="HybridInteractiveFrameTime" />
             <Property name="HybridNumberOfThreads" />
             <Property name="ScalarOpacityUnitDistance"
                       exposed_name="HybridScalarOpacityUnitDistance" />

@@ -57,6 +57,12 @@ if (PARAVIEW_EXECUTABLE)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestProgressGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/progress-gui-marker.txt")
   set_tests_properties(HybridVolume.Progress.GUI PROPERTIES LABELS "plugin;gui" TIMEOUT 400)
+  # A mouse drag in the desktop application's view renders reduced interactive frames on
+  # small data (no LOD), and the release a full-quality still frame.
+  add_test(NAME HybridVolume.Interactive.GUI
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run-gui-test.sh" "$<TARGET_FILE_DIR:HybridVolume>" HybridVolume
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestInteractiveGUI.py" "${CMAKE_CURRENT_BINARY_DIR}/interactive-gui-marker.txt")
+  set_tests_properties(HybridVolume.Interactive.GUI PROPERTIES LABELS "plugin;gui" TIMEOUT 400)
 endif ()
 
 # ---- hybrid-render, the command-line program.
@@ -364,6 +370,25 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
       PASS_REGULAR_EXPRESSION "TestProgress: ok" FAIL_REGULAR_EXPRESSION "FAIL ")
+  endforeach ()
+endif ()
+# Interactive renders without LOD: reduced resolution and samples chosen by the frame time,
+# full quality on the still render after them, the same reduction on every rank.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  foreach (_n 1 2)
+    if (_n EQUAL 1)
+      set(_launch "${PVBATCH_EXECUTABLE}")
+    else ()
+      set(_launch "${MPIEXEC_EXECUTABLE}" -n ${_n} --oversubscribe "${PVBATCH_EXECUTABLE}")
+    endif ()
+    add_test(NAME HybridVolume.Representation.Interactive.${_n}
+      COMMAND ${_launch} "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestInteractive.py"
+        "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch"
+        "${CMAKE_CURRENT_BINARY_DIR}/interactive" ${_n})
+    set_tests_properties(HybridVolume.Representation.Interactive.${_n} PROPERTIES
+      LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+      PASS_REGULAR_EXPRESSION "TestInteractive: ok" FAIL_REGULAR_EXPRESSION "FAIL ")
   endforeach ()
 endif ()
 find_program(PVSERVER_EXECUTABLE pvserver)

@@ -198,7 +198,9 @@ int vtkHybridVolumeRepresentation::ProcessViewRequest(vtkInformationRequestKey* 
   }
   else if (request_type == vtkPVView::REQUEST_RENDER())
   {
-    this->UpdateMapperParameters(inInfo->Has(vtkPVRenderView::USE_LOD()) != 0);
+    // Still or interactive is the mapper's decision, from the render window's desired
+    // update rate (set by vtkPVRenderView's StillRender and InteractiveRender, LOD or not).
+    this->UpdateMapperParameters();
     // Collective (every rendering rank gets this request): afterwards every rank reports the
     // whole mesh's bounds, so IceT and culling treat the prop alike on all ranks.
     this->Mapper->UpdateGlobalBounds();
@@ -207,7 +209,7 @@ int vtkHybridVolumeRepresentation::ProcessViewRequest(vtkInformationRequestKey* 
   return 1;
 }
 
-void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
+void vtkHybridVolumeRepresentation::UpdateMapperParameters()
 {
   vtkHybridUnstructuredVolumeMapper* mapper = this->Mapper;
   const char* arrayName = nullptr;
@@ -245,9 +247,7 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters(bool interactive)
   this->Property->SetScalarOpacityUnitDistance(
     this->Opacity > 0 ? this->UnitDistance / this->Opacity : VTK_DOUBLE_MAX);
   this->WarnAboutIgnoredSettings();
-  mapper->SetSamplesPerRay(interactive
-      ? std::min(this->InteractiveSamplesPerRay, this->StillSamplesPerRay)
-      : this->StillSamplesPerRay);
+  mapper->SetSamplesPerRay(this->StillSamplesPerRay);
   mapper->SetThreshold(this->AutomaticThreshold ? -1.0 : this->CellSizeThreshold);
   // vtkPVLODVolume skips a mapper whose input lacks the scalars, which on a rank whose piece
   // is empty (or lacks the array) would leave the other ranks waiting in the collective
@@ -395,6 +395,46 @@ int vtkHybridVolumeRepresentation::GetSamplesPerRay()
   return this->StillSamplesPerRay;
 }
 
+void vtkHybridVolumeRepresentation::SetInteractiveSamplesPerRay(int samples)
+{
+  this->Mapper->SetInteractiveSamplesPerRay(samples);
+}
+
+int vtkHybridVolumeRepresentation::GetInteractiveSamplesPerRay()
+{
+  return this->Mapper->GetInteractiveSamplesPerRay();
+}
+
+void vtkHybridVolumeRepresentation::SetInteractiveImageReduction(bool reduce)
+{
+  this->Mapper->SetAutoAdjustSampleDistances(reduce);
+}
+
+bool vtkHybridVolumeRepresentation::GetInteractiveImageReduction()
+{
+  return this->Mapper->GetAutoAdjustSampleDistances();
+}
+
+void vtkHybridVolumeRepresentation::SetMaximumImageReduction(double distance)
+{
+  this->Mapper->SetMaximumImageSampleDistance(distance);
+}
+
+double vtkHybridVolumeRepresentation::GetMaximumImageReduction()
+{
+  return this->Mapper->GetMaximumImageSampleDistance();
+}
+
+void vtkHybridVolumeRepresentation::SetInteractiveFrameTime(double seconds)
+{
+  this->Mapper->SetInteractiveFrameTime(seconds);
+}
+
+double vtkHybridVolumeRepresentation::GetInteractiveFrameTime()
+{
+  return this->Mapper->GetInteractiveFrameTime();
+}
+
 void vtkHybridVolumeRepresentation::SetNumberOfThreads(int threads)
 {
   this->Mapper->SetNumberOfThreads(threads);
@@ -464,7 +504,6 @@ vtkHybridUnstructuredVolumeMapper* vtkHybridVolumeRepresentation::GetMapper()
 void vtkHybridVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "InteractiveSamplesPerRay: " << this->InteractiveSamplesPerRay << "\n";
   os << indent << "SamplesPerRay: " << this->StillSamplesPerRay << "\n";
   os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
   os << indent << "CellSizeThreshold: " << this->CellSizeThreshold << "\n";

@@ -22,7 +22,12 @@
  * array with several components the lookup table's vector mode and component are rendered
  * (Magnitude, X, Y, ... in the coloring combo box), as Volume passes them to its mappers.
  *
- * Interactive (LOD) renders use InteractiveSamplesPerRay instead of SamplesPerRay.
+ * Interactive renders (vtkPVRenderView::InteractiveRender, while the user rotates, pans or
+ * zooms, with or without LOD; ParaView marks them with a desired update rate of 5 frames a
+ * second, still renders with 0.002) use InteractiveSamplesPerRay and, with
+ * InteractiveImageReduction, a reduced image resolution chosen by the mapper to take about
+ * InteractiveFrameTime (default: 1/5 s); the still render ParaView does when the interaction
+ * ends is full quality. The ranks agree on the reduction (see the mapper).
  *
  * Progress: the mapper's progress through a render (its ProgressEvent, 0 to 1) is forwarded as
  * this representation's own ProgressEvent, with the progress text "Hybrid Volume render".
@@ -75,9 +80,22 @@ public:
   ///@}
 
   ///@{
-  /** Samples per ray of interactive (LOD) renders. Default 128. */
-  vtkSetClampMacro(InteractiveSamplesPerRay, int, 1, 1000000);
-  vtkGetMacro(InteractiveSamplesPerRay, int);
+  /**
+   * Interactive renders (forwarded to the mapper): samples per ray (default 128, at most
+   * SamplesPerRay); whether the image resolution is reduced to reach the frame time
+   * (InteractiveImageReduction, the mapper's AutoAdjustSampleDistances, default on), the
+   * coarsest reduction (MaximumImageReduction: pixels per ray across, default 8, range
+   * [1, 64]) and the frame time aimed at (InteractiveFrameTime in seconds, default 0: the
+   * view's interactive rate, 0.2 s).
+   */
+  void SetInteractiveSamplesPerRay(int samples);
+  int GetInteractiveSamplesPerRay();
+  void SetInteractiveImageReduction(bool reduce);
+  bool GetInteractiveImageReduction();
+  void SetMaximumImageReduction(double distance);
+  double GetMaximumImageReduction();
+  void SetInteractiveFrameTime(double seconds);
+  double GetInteractiveFrameTime();
   ///@}
 
   ///@{
@@ -155,8 +173,8 @@ protected:
   bool AddToView(vtkView* view) override;
   bool RemoveFromView(vtkView* view) override;
 
-  /** Array selection, scalar mode, samples (still or interactive), threshold. */
-  void UpdateMapperParameters(bool interactive);
+  /** Array selection, scalar mode, samples, threshold. */
+  void UpdateMapperParameters();
   /**
    * Warns once (on rank 0) about display settings that this representation does not honour
    * (Specular, a separate opacity array).
@@ -171,7 +189,6 @@ protected:
   vtkSmartPointer<vtkUnstructuredGrid> LocalGrid;
   vtkNew<vtkUnstructuredGrid> EmptyGrid;
   std::string EmptyGridArray = "-";
-  int InteractiveSamplesPerRay = 128;
   int StillSamplesPerRay = 512;
   bool AutomaticThreshold = true;
   double CellSizeThreshold = 1000;
