@@ -144,8 +144,10 @@
                          number_of_elements="1" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="8192" />
         <Documentation>
-          Samples per ray of interactive renders (while rotating, panning or zooming; at
-          most Samples Per Ray). The still render when the interaction ends takes all.
+          The most samples per ray of interactive renders (while rotating, panning or
+          zooming). With Interactive Image Reduction they follow the image: Samples Per Ray
+          divided by the reduction, within 16 and this. The still render when the
+          interaction ends takes all of Samples Per Ray.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="HybridInteractiveImageReduction"
@@ -154,10 +156,11 @@
                          number_of_elements="1">
         <BooleanDomain name="bool" />
         <Documentation>
-          While interacting, render fewer rays (one per 2 x 2 pixels, 3 x 3, ...) chosen from
-          the last frame's time so that a frame takes about the Interactive Frame Time, and
-          stretch the image over the view; the still render when the interaction ends is
-          full resolution. Off: interactive renders are full resolution.
+          While interacting, render fewer rays (one per 2 x 2 pixels, 3 x 3, ...) with fewer
+          samples each, chosen from the last frame's time so that a frame takes about the
+          Interactive Frame Time, and stretch the image over the view; the still render when
+          the interaction ends is full quality. Off: interactive renders are full resolution
+          with Interactive Samples Per Ray.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="HybridMaximumImageReduction"

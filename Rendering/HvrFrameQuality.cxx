@@ -26,7 +26,11 @@ HvrFrameQuality LocalQuality(const HvrQualitySettings& s, double rate, const hvr
       s.InteractiveFrameTime > 0 ? s.InteractiveFrameTime : (rate > 0 ? 1.0 / rate : 1.0);
     target.MinimumDistance = std::max(still, s.MinimumImageSampleDistance);
     target.MaximumDistance = s.MaximumImageSampleDistance;
-    q.ImageSampleDistance = hvr::ChooseImageSampleDistance(last, target);
+    target.StillSamplesPerRay = s.SamplesPerRay;
+    target.MaximumSamplesPerRay = q.SamplesPerRay;
+    const hvr::InteractiveQuality chosen = hvr::ChooseInteractiveQuality(last, target);
+    q.ImageSampleDistance = chosen.ImageSampleDistance;
+    q.SamplesPerRay = chosen.SamplesPerRay;
   }
   return q;
 }

@@ -149,15 +149,18 @@ public:
    * Interactive renders: a render is interactive when the render window's DesiredUpdateRate
    * is at least InteractiveUpdateRate (default 1, vtkSmartVolumeMapper's rule: VTK's
    * interactor asks for 15 frames a second while the user drags and 0.0001 after, ParaView's
-   * interactive renders for 5 and its still renders 0.002). An interactive render takes
-   * InteractiveSamplesPerRay (default 128, never more than SamplesPerRay) and, with
-   * AutoAdjustSampleDistances (default on), the image sample distance in
+   * interactive renders for 5 and its still renders 0.002). With AutoAdjustSampleDistances
+   * (default on) an interactive render takes the finest image sample distance d in
    * [max(MinimumImageSampleDistance, ImageSampleDistance), MaximumImageSampleDistance]
-   * (defaults 1 and 8) at which the last frame, scaled by its number of rays, would take
-   * InteractiveFrameTime seconds (default 0: 1 / DesiredUpdateRate, 0.2 s in ParaView);
-   * without it, ImageSampleDistance. The first interactive render after still ones starts
-   * from the last still frame's cost, later ones from their own. In parallel the ranks agree
-   * on the choice (every rank renders the same image size and samples).
+   * (defaults 1 and 8) at which the last frame, scaled by rays x samples, would take
+   * InteractiveFrameTime seconds (default 0: 1 / DesiredUpdateRate, 0.2 s in ParaView), and
+   * SamplesPerRay / d samples per ray (the spacing along the rays follows the spacing across
+   * them), at most InteractiveSamplesPerRay (default 128) and at least 16 (or
+   * InteractiveSamplesPerRay if lower); see HvrInteractive.h for the model. Without it,
+   * ImageSampleDistance and min(InteractiveSamplesPerRay, SamplesPerRay). The first
+   * interactive render after still ones starts from the last still frame's cost, later ones
+   * from their own. In parallel the ranks agree on the choice (every rank renders the same
+   * image size and samples).
    */
   vtkSetClampMacro(InteractiveUpdateRate, double, 1.0e-10, 1.0e10);
   vtkGetMacro(InteractiveUpdateRate, double);

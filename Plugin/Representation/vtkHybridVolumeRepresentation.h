@@ -81,12 +81,12 @@ public:
 
   ///@{
   /**
-   * Interactive renders (forwarded to the mapper): samples per ray (default 128, at most
-   * SamplesPerRay); whether the image resolution is reduced to reach the frame time
-   * (InteractiveImageReduction, the mapper's AutoAdjustSampleDistances, default on), the
-   * coarsest reduction (MaximumImageReduction: pixels per ray across, default 8, range
-   * [1, 64]) and the frame time aimed at (InteractiveFrameTime in seconds, default 0: the
-   * view's interactive rate, 0.2 s).
+   * Interactive renders (forwarded to the mapper): the most samples per ray (default 128;
+   * with the reduction they follow it, SamplesPerRay / reduction, at least 16); whether the image
+   * resolution is reduced to reach the frame time (InteractiveImageReduction, the mapper's
+   * AutoAdjustSampleDistances, default on), the coarsest reduction (MaximumImageReduction: pixels
+   * per ray across, default 8, range [1, 64]) and the frame time aimed at (InteractiveFrameTime in
+   * seconds, default 0: the view's interactive rate, 0.2 s).
    */
   void SetInteractiveSamplesPerRay(int samples);
   int GetInteractiveSamplesPerRay();

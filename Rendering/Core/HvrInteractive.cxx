@@ -28,25 +28,53 @@ FrameCost FrameCostFromStatistics(const nlohmann::ordered_json& frame, double im
   cost.Seconds = total;
   cost.PixelSeconds = std::max(0.0, total - fixed);
   cost.ImageSampleDistance = std::max(1.0, imageSampleDistance);
+  cost.SamplesPerRay = std::max(1, frame.value("samples_per_ray", 1));
   return cost;
 }
 
-double ChooseImageSampleDistance(const FrameCost& last, const InteractiveTarget& target)
+int InteractiveSamplesPerRay(const InteractiveTarget& target, double distance)
+{
+  const int hi = std::max(1, target.MaximumSamplesPerRay);
+  const int lo = std::max(1, std::min(target.MinimumSamplesPerRay, hi));
+  const double s = std::ceil(std::max(1, target.StillSamplesPerRay) / std::max(1.0, distance));
+  return static_cast<int>(std::min<double>(hi, std::max<double>(lo, s)));
+}
+
+InteractiveQuality ChooseInteractiveQuality(const FrameCost& last, const InteractiveTarget& target)
 {
   const double lo = std::max(1.0, target.MinimumDistance);
   const double hi = std::max(lo, target.MaximumDistance);
+  auto at = [&target](double d) {
+    return InteractiveQuality{ d, InteractiveSamplesPerRay(target, d) };
+  };
   if (!last.Valid)
   {
-    return hi;
+    return at(hi);
   }
-  const double fixed = last.Seconds - last.PixelSeconds;
-  const double budget = target.Seconds - fixed; // what the rays may take
-  if (!(budget > 0))
+  // The model's time of the rays at distance d (it does not grow with d), and what the
+  // target leaves them.
+  auto rays = [&](double d)
   {
-    return hi;
+    const double r = last.ImageSampleDistance / d;
+    return last.PixelSeconds * r * r * InteractiveSamplesPerRay(target, d) /
+      std::max(1, last.SamplesPerRay);
+  };
+  const double budget = target.Seconds - (last.Seconds - last.PixelSeconds);
+  if (rays(lo) <= budget)
+  {
+    return at(lo);
   }
-  const double d = last.ImageSampleDistance * std::sqrt(last.PixelSeconds / budget);
-  return std::isfinite(d) ? std::min(hi, std::max(lo, d)) : hi;
+  if (!(rays(hi) <= budget))
+  {
+    return at(hi);
+  }
+  double a = lo, b = hi; // rays(a) > budget >= rays(b)
+  for (int i = 0; i < 60 && b - a > 1e-9 * b; ++i)
+  {
+    const double m = 0.5 * (a + b);
+    (rays(m) <= budget ? b : a) = m;
+  }
+  return at(b);
 }
 
 int ReducedImageSize(int size, double distance)

@@ -1,15 +1,22 @@
-// Interactive frames: how coarse an image to render while the user moves the camera, so that
-// a frame takes about a target time, and how a reduced image maps onto the full one.
+// Interactive frames: how coarse an image, and how few samples per ray, to render while the
+// user moves the camera, so that a frame takes about a target time, and how a reduced image
+// maps onto the full one.
 //
 // A frame at image sample distance d (VTK's ImageSampleDistance: one ray per d x d pixels)
 // renders an image of ceil(W / d) x ceil(H / d) pixels of the same frustum (the same camera
 // matrices: window centre, tiles and off-axis projections included), which is drawn stretched
-// over the W x H viewport. Its time is modelled as
-//   t(d) = F + P (d0 / d)^2
+// over the W x H viewport, with s(d) samples per ray: the still frame's S / d (the same
+// spacing along the rays as across them, relative to the still frame), at most the
+// interactive maximum and at least the minimum. Its time is modelled as
+//   t(d) = F + P (d0 / d)^2 s(d) / s0
 // where F is the part that depends on the cells only (setting up, assessing and classifying
-// them, gathering statistics) and P the part of a frame at distance d0 that scales with the
-// number of rays (sampling, exchanges, compositing, collecting, drawing), both measured on
-// the last frame.
+// them, gathering statistics) and P the part of the last frame (at distance d0, s0 samples
+// per ray) that scales with rays x samples (sampling, exchanges, compositing, collecting,
+// drawing). Measured on the 1M-cell Enzo-like mesh, zoom-in, 1024 x 768, 2 threads: the
+// sampling step's segments and samples follow rays x samples (about 1 sample per segment:
+// the cells are thinner than the sample spacing), and so does its time (1/8 resolution: 128
+// samples per ray 0.17-0.19 s, 32 samples 0.09-0.16 s; on a loaded machine); the assessment
+// (F) took 0.03-0.10 s whatever the resolution.
 #ifndef HvrInteractive_h
 #define HvrInteractive_h
 
@@ -27,25 +34,39 @@ struct FrameCost
   double Seconds = 0;             ///< the whole frame
   double PixelSeconds = 0;        ///< the part that scales with the rays (P)
   double ImageSampleDistance = 1; ///< d0, the distance it was rendered at
+  int SamplesPerRay = 1;          ///< s0, its samples per ray
 };
 
-/// The cost of a frame from its statistics (the mapper's JSON: "total_seconds" and
-/// "phases"); the phases setup, assess, classify and statistics are the fixed part, every
-/// other phase scales with the rays. Invalid without a positive total.
+/// The cost of a frame from its statistics (the mapper's JSON: "total_seconds", "phases",
+/// "samples_per_ray"); the phases setup, assess, classify and statistics are the fixed part,
+/// every other phase scales with rays x samples. Invalid without a positive total.
 FrameCost FrameCostFromStatistics(const nlohmann::ordered_json& frame, double imageSampleDistance);
 
 struct InteractiveTarget
 {
-  double Seconds = 0.2;       ///< the time a frame should take
-  double MinimumDistance = 1; ///< the finest image sample distance allowed
-  double MaximumDistance = 8; ///< the coarsest
+  double Seconds = 0.2;           ///< the time a frame should take
+  double MinimumDistance = 1;     ///< the finest image sample distance allowed
+  double MaximumDistance = 8;     ///< the coarsest
+  int StillSamplesPerRay = 512;   ///< S
+  int MaximumSamplesPerRay = 128; ///< the interactive samples per ray at most
+  int MinimumSamplesPerRay = 16;  ///< and at least (unless the maximum is lower)
 };
 
-/// The image sample distance in [MinimumDistance, MaximumDistance] at which the model of
-/// `last` takes target.Seconds: d0 sqrt(P / (Seconds - F)). The coarsest when `last` is
-/// invalid or its fixed part alone takes the whole target; the finest when its rays cost
-/// nothing. The same inputs give the same bits (ranks that agree on the inputs agree on it).
-double ChooseImageSampleDistance(const FrameCost& last, const InteractiveTarget& target);
+/// s(d): ceil(S / d) within [min(Minimum, Maximum), Maximum] samples per ray.
+int InteractiveSamplesPerRay(const InteractiveTarget& target, double distance);
+
+struct InteractiveQuality
+{
+  double ImageSampleDistance = 1;
+  int SamplesPerRay = 1;
+};
+
+/// The finest image sample distance d in [MinimumDistance, MaximumDistance] at which the
+/// model of `last` takes at most target.Seconds, and s(d). The coarsest when `last` is
+/// invalid or the model takes longer even there (its fixed part alone may exceed the
+/// target); the finest when the model takes less already there. The same inputs give the
+/// same bits (ranks that agree on the inputs agree on it).
+InteractiveQuality ChooseInteractiveQuality(const FrameCost& last, const InteractiveTarget& target);
 
 /// Edge of the reduced image: ceil(size / distance), at least 1 (distance >= 1).
 int ReducedImageSize(int size, double distance);

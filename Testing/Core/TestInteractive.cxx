@@ -8,14 +8,32 @@
 
 namespace
 {
-hvr::FrameCost Cost(double seconds, double pixelSeconds, double distance)
+hvr::FrameCost Cost(double seconds, double pixelSeconds, double distance, int samples = 128)
 {
   hvr::FrameCost c;
   c.Valid = true;
   c.Seconds = seconds;
   c.PixelSeconds = pixelSeconds;
   c.ImageSampleDistance = distance;
+  c.SamplesPerRay = samples;
   return c;
+}
+
+// A target whose samples per ray are fixed at 128: only the distance varies.
+hvr::InteractiveTarget FixedSamples(double seconds, double maxDistance)
+{
+  hvr::InteractiveTarget t;
+  t.Seconds = seconds;
+  t.MaximumDistance = maxDistance;
+  t.StillSamplesPerRay = 128;
+  t.MaximumSamplesPerRay = 128;
+  t.MinimumSamplesPerRay = 128;
+  return t;
+}
+
+double Distance(const hvr::FrameCost& last, const hvr::InteractiveTarget& target)
+{
+  return hvr::ChooseInteractiveQuality(last, target).ImageSampleDistance;
 }
 }
 
@@ -23,45 +41,74 @@ TEST(Interactive, DistanceMakesTheModelTakeTheTarget)
 {
   // 0.1 s fixed, 1.5 s of rays at full resolution: a 0.2 s frame has 0.1 s for the rays,
   // 15 times fewer, at sqrt(15) pixels across.
-  hvr::InteractiveTarget target;
-  target.Seconds = 0.2;
-  target.MaximumDistance = 32;
-  const double d = hvr::ChooseImageSampleDistance(Cost(1.6, 1.5, 1.0), target);
-  EXPECT_NEAR(d, std::sqrt(15.0), 1e-12);
-  const double predicted = 0.1 + 1.5 / (d * d);
-  EXPECT_NEAR(predicted, 0.2, 1e-12);
+  const double d = Distance(Cost(1.6, 1.5, 1.0), FixedSamples(0.2, 32));
+  EXPECT_NEAR(d, std::sqrt(15.0), 1e-6);
 }
 
 TEST(Interactive, ALaterFrameRefinesFromItsOwnDistance)
 {
   // The last frame at distance 4 took 0.3 s, 0.25 s of it rays: at distance 4 sqrt(0.25/0.15)
   // they take the 0.15 s the 0.2 s target leaves them.
-  hvr::InteractiveTarget target;
-  const double d = hvr::ChooseImageSampleDistance(Cost(0.3, 0.25, 4.0), target);
-  EXPECT_NEAR(d, 4.0 * std::sqrt(0.25 / 0.15), 1e-12);
+  const hvr::InteractiveTarget target = FixedSamples(0.2, 8);
+  EXPECT_NEAR(Distance(Cost(0.3, 0.25, 4.0), target), 4.0 * std::sqrt(0.25 / 0.15), 1e-5);
   // A frame faster than the target makes the next one finer.
-  EXPECT_LT(hvr::ChooseImageSampleDistance(Cost(0.1, 0.08, 4.0), target), 4.0);
+  EXPECT_LT(Distance(Cost(0.1, 0.08, 4.0), target), 4.0);
+}
+
+TEST(Interactive, SamplesFollowTheDistanceWithinTheirRange)
+{
+  hvr::InteractiveTarget t;
+  t.StillSamplesPerRay = 512;
+  t.MaximumSamplesPerRay = 128;
+  t.MinimumSamplesPerRay = 16;
+  EXPECT_EQ(hvr::InteractiveSamplesPerRay(t, 1.0), 128);
+  EXPECT_EQ(hvr::InteractiveSamplesPerRay(t, 8.0), 64);
+  EXPECT_EQ(hvr::InteractiveSamplesPerRay(t, 3.0), 128);
+  EXPECT_EQ(hvr::InteractiveSamplesPerRay(t, 5.0), 103); // ceil(102.4)
+  EXPECT_EQ(hvr::InteractiveSamplesPerRay(t, 64.0), 16);
+  t.MaximumSamplesPerRay = 8; // below the minimum: the maximum rules
+  EXPECT_EQ(hvr::InteractiveSamplesPerRay(t, 64.0), 8);
+}
+
+TEST(Interactive, TheChoiceIsTheFinestDistanceWithinTheTarget)
+{
+  // Samples shrink with the distance, so the model falls faster than 1/d^2; the choice
+  // meets the target, and a slightly finer distance would not.
+  hvr::InteractiveTarget t;
+  t.Seconds = 0.2;
+  t.StillSamplesPerRay = 512;
+  t.MaximumSamplesPerRay = 128;
+  t.MaximumDistance = 8;
+  const hvr::FrameCost still = Cost(9.0, 8.9, 1.0, 512);
+  const hvr::InteractiveQuality q = hvr::ChooseInteractiveQuality(still, t);
+  auto model = [&](double d)
+  { return 0.1 + 8.9 / (d * d) * hvr::InteractiveSamplesPerRay(t, d) / 512.0; };
+  EXPECT_GT(q.ImageSampleDistance, 1.0);
+  EXPECT_LT(q.ImageSampleDistance, 8.0);
+  EXPECT_LE(model(q.ImageSampleDistance), 0.2 + 1e-12);
+  EXPECT_GT(model(q.ImageSampleDistance * (1 - 1e-6)), 0.2);
+  EXPECT_EQ(q.SamplesPerRay, hvr::InteractiveSamplesPerRay(t, q.ImageSampleDistance));
 }
 
 TEST(Interactive, DistanceStaysInItsRange)
 {
-  hvr::InteractiveTarget target;
+  hvr::InteractiveTarget target = FixedSamples(0.2, 6);
   target.MinimumDistance = 1.5;
-  target.MaximumDistance = 6;
-  EXPECT_EQ(hvr::ChooseImageSampleDistance(Cost(0.01, 0.005, 1.0), target), 1.5);
-  EXPECT_EQ(hvr::ChooseImageSampleDistance(Cost(100.0, 99.0, 1.0), target), 6.0);
+  EXPECT_EQ(Distance(Cost(0.01, 0.005, 1.0), target), 1.5);
+  EXPECT_EQ(Distance(Cost(100.0, 99.0, 1.0), target), 6.0);
   // The fixed part alone exceeds the target: the coarsest image.
-  EXPECT_EQ(hvr::ChooseImageSampleDistance(Cost(0.5, 0.1, 1.0), target), 6.0);
+  EXPECT_EQ(Distance(Cost(0.5, 0.1, 1.0), target), 6.0);
   // Nothing measured yet: the coarsest, so that the first interactive frame is quick.
-  EXPECT_EQ(hvr::ChooseImageSampleDistance(hvr::FrameCost(), target), 6.0);
+  EXPECT_EQ(Distance(hvr::FrameCost(), target), 6.0);
   // Rays that cost nothing: the finest.
-  EXPECT_EQ(hvr::ChooseImageSampleDistance(Cost(0.05, 0.0, 3.0), target), 1.5);
+  EXPECT_EQ(Distance(Cost(0.05, 0.0, 3.0), target), 1.5);
 }
 
 TEST(Interactive, CostSplitsTheCellPhasesFromTheRayPhases)
 {
   nlohmann::ordered_json frame;
   frame["total_seconds"] = 1.0;
+  frame["samples_per_ray"] = 64;
   frame["phases"] = { { "setup", 0.05 },
     { "assess", 0.2 },
     { "classify", 0.01 },
@@ -74,6 +121,7 @@ TEST(Interactive, CostSplitsTheCellPhasesFromTheRayPhases)
   EXPECT_DOUBLE_EQ(c.Seconds, 1.0);
   EXPECT_NEAR(c.PixelSeconds, 1.0 - 0.27, 1e-12);
   EXPECT_EQ(c.ImageSampleDistance, 2.0);
+  EXPECT_EQ(c.SamplesPerRay, 64);
   EXPECT_FALSE(hvr::FrameCostFromStatistics(nlohmann::ordered_json::object(), 1.0).Valid);
 }
 

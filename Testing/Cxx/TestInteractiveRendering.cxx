@@ -149,7 +149,8 @@ int TestInteractiveRendering(int argc, char* argv[])
   check(mapper->GetLastImageSampleDistance() == 8 && reduced->GetNumberOfTuples() == 25 * 19,
     "at the coarsest distance, 8: 25 x 19 rays (" + std::to_string(reduced->GetNumberOfTuples()) +
       ")");
-  check(Value(st, "samples_per_ray") == "128", "with the interactive samples per ray, 128");
+  check(Value(st, "samples_per_ray") == "32",
+    "with samples per ray following the distance: 256 / 8 = 32 (at most the interactive 128)");
   check(std::string(mapper->GetLastFrameSummary()).find("interactive") != std::string::npos,
     "the summary line says interactive");
   // A frame time every frame reaches: full resolution again.

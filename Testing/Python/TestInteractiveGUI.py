@@ -1,8 +1,7 @@
 # Run inside the ParaView desktop application (paraview --plugins=HybridVolume --script=...):
 # a mouse drag in the render view (button press, moves, release, sent to the view's
 # interactor as the Qt widget sends them) renders interactive Hybrid Volume frames, here on
-# 20000 cells, far below the LOD threshold: each at a reduced resolution and the interactive
-# samples per ray; the release gives a still frame at full resolution and samples. Success
+# 20000 cells, far below the LOD threshold: each at a reduced resolution and samples per ray; the release gives a still frame at full resolution and samples. Success
 # is reported by writing the marker file $HYBRID_VOLUME_MARKER (ParaView's exit code does
 # not reflect the script); the script then ends the application.
 import os
@@ -52,10 +51,11 @@ try:
     drag = [f for f in frames if f[0]]
     last = frames[-1] if frames else None
     report = "frames during and after the drag (interactive, image, samples): %s" % frames
-    ok = (len(drag) >= 3 and all(f[1] == [40, 30] and f[2] == 64 for f in drag)
+    # At the coarsest distance, 8, the samples follow it: 256 / 8 = 32 (at most 64).
+    ok = (len(drag) >= 3 and all(f[1] == [40, 30] and f[2] == 32 for f in drag)
           and last == (False, [320, 240], 256))
     with open(marker if ok else marker + ".error", "w") as f:
-        f.write(("" if ok else "expected >= 3 interactive frames of 40 x 30 at 64 samples, "
+        f.write(("" if ok else "expected >= 3 interactive frames of 40 x 30 at 32 samples, "
                  "then a still one of 320 x 240 at 256: ") + report + "\n")
 except Exception:
     with open(marker + ".error", "w") as f:
