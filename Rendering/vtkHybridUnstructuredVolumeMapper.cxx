@@ -670,6 +670,7 @@ void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
   if (!in.Result.Aborted)
   {
     in.LastCost = hvr::FrameCostFromStatistics(frame, in.Quality.ImageSampleDistance);
+    in.LastCost.Interactive = in.Quality.Interactive;
   }
   in.JSON = frame.dump(2) + "\n";
   in.Table = SummaryTable(frame);

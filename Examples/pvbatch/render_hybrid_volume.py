@@ -55,6 +55,10 @@ def parse_args(argv=None):
     p.add_argument("--size", nargs="+", default=["512x512"], metavar="WxH",
                    help="image size as WxH (hybrid-render's form) or W H (default 512x512)")
     p.add_argument("--frames", type=int, default=1, help="renders to time (default 1)")
+    p.add_argument("--interactive-frames", type=int, default=0,
+                   help="after the still renders, this many interactive renders while the camera "
+                        "turns 3 degrees a frame (as a mouse drag does), then a still one; their "
+                        "times and image sizes go into the statistics (default 0)")
     p.add_argument("--screenshot", help="PNG to write")
     p.add_argument("--stats", help="JSON to write: frame times and, for Hybrid Volume, the renderer's statistics")
     p.add_argument("--log-statistics", action="store_true", help="print the per-frame statistics tables")
@@ -241,6 +245,30 @@ def last_frame_statistics(table=False, summary=False):
     return json.loads(text) if text else None
 
 
+def interact(view, frames):
+    """Interactive renders while the camera turns (what the GUI does during a drag), then a
+    still render (the GUI's on release): per frame the wall time and, for Hybrid Volume, the
+    renderer's seconds, image size and samples per ray."""
+    out = []
+
+    def frame(kind):
+        t0 = time.perf_counter()
+        (view.SMProxy.InteractiveRender if kind == "interactive" else view.StillRender)()
+        wall = time.perf_counter() - t0
+        st = last_frame_statistics() or {}
+        out.append({"kind": kind, "wall_seconds": wall, "mapper_seconds": st.get("total_seconds"),
+                    "image": st.get("image"), "samples_per_ray": st.get("samples_per_ray"),
+                    "image_sample_distance": st.get("image_sample_distance")})
+        print("%-11s frame: %.3f s (renderer %.3f s), image %s, %s samples per ray" % (
+            kind, wall, st.get("total_seconds", 0), st.get("image"), st.get("samples_per_ray")))
+
+    for _ in range(frames):
+        view.GetActiveCamera().Azimuth(3)
+        frame("interactive")
+    frame("still")
+    return out
+
+
 def main(argv=None):
     args = parse_args(argv)
     load_plugin(args.plugin)
@@ -264,6 +292,7 @@ def main(argv=None):
         # first render of the session, which would undo the preset.
         view.StillRender()
         times.append(time.perf_counter() - t0)
+    interactive = interact(view, args.interactive_frames) if args.interactive_frames > 0 else None
     if args.screenshot:
         SaveScreenshot(args.screenshot, view, ImageResolution=list(args.size), TransparentBackground=0)
     stats = {"representation": args.representation, "cells": info.GetNumberOfCells(),
@@ -272,6 +301,8 @@ def main(argv=None):
         stats["volume_mapper"] = args.volume_mapper
     if args.representation == "Hybrid Volume":
         stats["hybrid"] = last_frame_statistics()
+    if interactive:
+        stats["interactive"] = interactive
     if args.stats:
         with open(args.stats, "w") as f:
             json.dump(stats, f, indent=2)

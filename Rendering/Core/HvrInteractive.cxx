@@ -64,7 +64,7 @@ InteractiveQuality ChooseInteractiveQuality(const FrameCost& last, const Interac
   {
     return at(lo);
   }
-  if (!(rays(hi) <= budget))
+  if (!(rays(hi) <= budget) || !last.Interactive)
   {
     return at(hi);
   }
@@ -74,7 +74,8 @@ InteractiveQuality ChooseInteractiveQuality(const FrameCost& last, const Interac
     const double m = 0.5 * (a + b);
     (rays(m) <= budget ? b : a) = m;
   }
-  return at(b);
+  const double slowest = last.ImageSampleDistance / std::max(1.0, target.MaximumRefinement);
+  return at(std::min(hi, std::max(b, slowest)));
 }
 
 int ReducedImageSize(int size, double distance)

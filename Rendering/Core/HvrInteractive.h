@@ -35,6 +35,7 @@ struct FrameCost
   double PixelSeconds = 0;        ///< the part that scales with the rays (P)
   double ImageSampleDistance = 1; ///< d0, the distance it was rendered at
   int SamplesPerRay = 1;          ///< s0, its samples per ray
+  bool Interactive = false;       ///< whether it was an interactive frame
 };
 
 /// The cost of a frame from its statistics (the mapper's JSON: "total_seconds", "phases",
@@ -44,12 +45,13 @@ FrameCost FrameCostFromStatistics(const nlohmann::ordered_json& frame, double im
 
 struct InteractiveTarget
 {
-  double Seconds = 0.2;           ///< the time a frame should take
-  double MinimumDistance = 1;     ///< the finest image sample distance allowed
-  double MaximumDistance = 8;     ///< the coarsest
-  int StillSamplesPerRay = 512;   ///< S
-  int MaximumSamplesPerRay = 128; ///< the interactive samples per ray at most
-  int MinimumSamplesPerRay = 16;  ///< and at least (unless the maximum is lower)
+  double Seconds = 0.2;            ///< the time a frame should take
+  double MinimumDistance = 1;      ///< the finest image sample distance allowed
+  double MaximumDistance = 8;      ///< the coarsest
+  int StillSamplesPerRay = 512;    ///< S
+  int MaximumSamplesPerRay = 128;  ///< the interactive samples per ray at most
+  int MinimumSamplesPerRay = 16;   ///< and at least (unless the maximum is lower)
+  double MaximumRefinement = 1.25; ///< the most a distance shrinks from one frame to the next
 };
 
 /// s(d): ceil(S / d) within [min(Minimum, Maximum), Maximum] samples per ray.
@@ -62,10 +64,15 @@ struct InteractiveQuality
 };
 
 /// The finest image sample distance d in [MinimumDistance, MaximumDistance] at which the
-/// model of `last` takes at most target.Seconds, and s(d). The coarsest when `last` is
-/// invalid or the model takes longer even there (its fixed part alone may exceed the
-/// target); the finest when the model takes less already there. The same inputs give the
-/// same bits (ranks that agree on the inputs agree on it).
+/// model of `last` takes at most target.Seconds, and s(d). The finest when the model takes
+/// less already there; the coarsest when `last` is invalid, when the model takes longer
+/// even there (its fixed part alone may exceed the target), and when `last` is a still frame
+/// (the first interactive frame of an interaction): a still frame's cost says little about a
+/// much coarser one (measured from a still frame of the 1M-cell mesh, the model's choice took
+/// 0.72-0.84 s instead of 0.2: the sampling step has a part per cell that fewer rays do not
+/// shrink). After an interactive frame the distance gets finer by at most MaximumRefinement
+/// a frame (the model extrapolates less) and coarser at once. The same inputs give the same
+/// bits (ranks that agree on the inputs agree on it).
 InteractiveQuality ChooseInteractiveQuality(const FrameCost& last, const InteractiveTarget& target);
 
 /// Edge of the reduced image: ceil(size / distance), at least 1 (distance >= 1).

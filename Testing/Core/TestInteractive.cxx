@@ -16,6 +16,7 @@ hvr::FrameCost Cost(double seconds, double pixelSeconds, double distance, int sa
   c.PixelSeconds = pixelSeconds;
   c.ImageSampleDistance = distance;
   c.SamplesPerRay = samples;
+  c.Interactive = true;
   return c;
 }
 
@@ -51,8 +52,22 @@ TEST(Interactive, ALaterFrameRefinesFromItsOwnDistance)
   // they take the 0.15 s the 0.2 s target leaves them.
   const hvr::InteractiveTarget target = FixedSamples(0.2, 8);
   EXPECT_NEAR(Distance(Cost(0.3, 0.25, 4.0), target), 4.0 * std::sqrt(0.25 / 0.15), 1e-5);
-  // A frame faster than the target makes the next one finer.
-  EXPECT_LT(Distance(Cost(0.1, 0.08, 4.0), target), 4.0);
+  // A frame faster than the target makes the next one finer (the model: 4 sqrt(0.08/0.18),
+  // 2.67), but by at most 1.25.
+  EXPECT_EQ(Distance(Cost(0.1, 0.08, 4.0), target), 4.0 / 1.25);
+  // Coarser at once.
+  EXPECT_NEAR(Distance(Cost(1.1, 1.0, 1.0), target), std::sqrt(10.0), 1e-5);
+}
+
+TEST(Interactive, AnInteractionStartsCoarseUnlessTheFullViewIsCheap)
+{
+  const hvr::InteractiveTarget target = FixedSamples(0.2, 8);
+  hvr::FrameCost still = Cost(1.6, 1.5, 1.0);
+  still.Interactive = false;
+  EXPECT_EQ(Distance(still, target), 8.0);
+  still = Cost(0.15, 0.1, 1.0);
+  still.Interactive = false;
+  EXPECT_EQ(Distance(still, target), 1.0);
 }
 
 TEST(Interactive, SamplesFollowTheDistanceWithinTheirRange)
@@ -79,7 +94,8 @@ TEST(Interactive, TheChoiceIsTheFinestDistanceWithinTheTarget)
   t.StillSamplesPerRay = 512;
   t.MaximumSamplesPerRay = 128;
   t.MaximumDistance = 8;
-  const hvr::FrameCost still = Cost(9.0, 8.9, 1.0, 512);
+  const hvr::FrameCost still = Cost(9.0, 8.9, 1.0, 512); // as if interactive: no step limit
+  t.MaximumRefinement = 8;
   const hvr::InteractiveQuality q = hvr::ChooseInteractiveQuality(still, t);
   auto model = [&](double d)
   { return 0.1 + 8.9 / (d * d) * hvr::InteractiveSamplesPerRay(t, d) / 512.0; };
