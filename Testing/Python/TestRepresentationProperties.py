@@ -127,15 +127,19 @@ check(maxdiff(shot(), base) == 0, "back to the first settings, the first picture
 table = R.last_frame_statistics(table=True)
 check("samples" in table and "phase" in table, "the statistics table is available")
 
-# Interactive (LOD) renders: fewer samples; still renders: all of them.
+# Interactive (LOD) renders: fewer samples; still renders: all of them. The image reduction
+# is off here, so that the samples do not follow a reduction chosen by the frame time
+# (TestInteractive.py tests it).
 view.LODThreshold = 0.0
 display.HybridInteractiveSamplesPerRay = 40
+display.HybridInteractiveImageReduction = 0
 view.SMProxy.InteractiveRender()
 st = R.last_frame_statistics()
 check(st["samples_per_ray"] == 40, "an interactive render uses 40 samples (got %s)" % st["samples_per_ray"])
 view.StillRender()
 st = R.last_frame_statistics()
 check(st["samples_per_ray"] == 200, "a still render uses 200 samples (got %s)" % st["samples_per_ray"])
+display.HybridInteractiveImageReduction = 1
 
 # Solid Color: nothing drawn, no crash; coloring again brings the picture back.
 ColorBy(display, None)
