@@ -11,10 +11,11 @@
 // centre (what a reduction that ignored it would give) measured mean 0.17, checked > 0.004.
 // The window, stretched bilinearly, against the full-resolution window: measured mean
 // 0.25/255 per channel, checked at 1/255 (drawn unstretched, over a quarter of the viewport,
-// the picture would be off by far more).
+// the picture would be off by far more). With an opaque sphere: see SPHERE_TOLERANCE.
 #include "HvrVTKTestUtilities.h"
 #include "vtkHybridUnstructuredVolumeMapper.h"
 
+#include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
@@ -23,8 +24,11 @@
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSphereSource.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -36,6 +40,10 @@
 
 namespace
 {
+// Reduced rays against the full ones with an opaque sphere in the mesh: measured mean 0.0008
+// (the sphere's silhouette, where a ray and its block disagree, adds to the 0.0003 without
+// it); the same reduced image against the full one without the sphere measured 0.0100.
+const double SPHERE_TOLERANCE = 0.002;
 // Mean absolute difference between a reduced image (w x h, distance 2) and the 2 x 2 block
 // averages of a full one (2w x 2h); -1 if the sizes do not fit.
 double BlockDifference(vtkFloatArray* reduced, int w, int h, vtkFloatArray* full, double* worst)
@@ -195,5 +203,33 @@ int TestInteractiveRendering(int argc, char* argv[])
   const double other = BlockDifference(reduced, 100, 75, full, &worst);
   std::cout << "against the picture without the window centre: mean " << other << "\n";
   check(other > 0.004, "which differs from the picture without the window centre");
+
+  // 5. Opaque geometry stops the reduced rays where it stops the full ones: each ray takes
+  // the z-buffer's depth under its centre.
+  double b[6];
+  src->GetOutput()->GetBounds(b);
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+  sphere->SetRadius(0.2 * (b[1] - b[0]));
+  sphere->SetThetaResolution(48);
+  sphere->SetPhiResolution(48);
+  vtkNew<vtkPolyDataMapper> sm;
+  sm->SetInputConnection(sphere->GetOutputPort());
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(sm);
+  ren->AddActor(actor);
+  win->Render();
+  vtkNew<vtkFloatArray> fullSphere;
+  mapper->GetLastImage(fullSphere);
+  mapper->SetImageSampleDistance(2);
+  win->Render();
+  mapper->GetLastImage(reduced);
+  const double withSphere = BlockDifference(reduced, 100, 75, fullSphere, &worst);
+  const double withoutSphere = BlockDifference(reduced, 100, 75, full, &worst);
+  std::cout << "with an opaque sphere, distance 2 against the full image: mean " << withSphere
+            << "; against the full image without the sphere: mean " << withoutSphere << "\n";
+  check(withSphere >= 0 && withSphere < SPHERE_TOLERANCE,
+    "the reduced rays stop at the sphere as the full ones do");
+  check(withoutSphere > 2.5 * SPHERE_TOLERANCE, "and the sphere does stop them");
   return check.Result();
 }
