@@ -109,6 +109,7 @@
 
 class vtkFloatArray;
 class vtkMultiProcessController;
+struct HvrFrameQuality;
 
 class HYBRIDVOLUMERENDERING_EXPORT vtkHybridUnstructuredVolumeMapper
   : public vtkUnstructuredGridVolumeMapper
@@ -145,6 +146,62 @@ public:
    */
   vtkSetClampMacro(TargetError, double, 1e-6, 1.0);
   vtkGetMacro(TargetError, double);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels between neighbouring rays (VTK's ray-cast convention): 1 (default) casts a ray
+   * per pixel, 2 one per 2 x 2 pixels, and so on; the image of ceil(W / d) x ceil(H / d)
+   * pixels covers the same view (window centre, tiles of a large image, off-axis projections
+   * included) and is drawn stretched over the viewport (bilinear on one process, nearest in
+   * parallel, where each rank draws only its own tiles). Used by still renders, and by
+   * interactive ones as the finest distance. Range [1, 64].
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 64.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Interactive renders: a render is interactive when the render window's DesiredUpdateRate
+   * is at least InteractiveUpdateRate (default 1, vtkSmartVolumeMapper's rule: VTK's
+   * interactor asks for 15 frames a second while the user drags and 0.0001 after, ParaView's
+   * interactive renders for 5 and its still renders 0.002). With AutoAdjustSampleDistances
+   * (default on) an interactive render takes the finest image sample distance d in
+   * [max(MinimumImageSampleDistance, ImageSampleDistance), MaximumImageSampleDistance]
+   * (defaults 1 and 8) at which the last frame, scaled by rays x samples, would take
+   * InteractiveFrameTime seconds (default 0: 1 / DesiredUpdateRate, 0.2 s in ParaView), and
+   * SamplesPerRay / d samples per ray (the spacing along the rays follows the spacing across
+   * them), at most InteractiveSamplesPerRay (default 128) and at least 16 (or
+   * InteractiveSamplesPerRay if lower); see HvrInteractive.h for the model. Without it,
+   * ImageSampleDistance and min(InteractiveSamplesPerRay, SamplesPerRay). The first
+   * interactive render after still ones starts from the last still frame's cost, later ones
+   * from their own. In parallel the ranks agree on the choice (every rank renders the same
+   * image size and samples).
+   */
+  vtkSetClampMacro(InteractiveUpdateRate, double, 1.0e-10, 1.0e10);
+  vtkGetMacro(InteractiveUpdateRate, double);
+  vtkSetClampMacro(InteractiveSamplesPerRay, int, 1, 1000000);
+  vtkGetMacro(InteractiveSamplesPerRay, int);
+  vtkSetMacro(AutoAdjustSampleDistances, bool);
+  vtkGetMacro(AutoAdjustSampleDistances, bool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, bool);
+  vtkSetClampMacro(MinimumImageSampleDistance, double, 1.0, 64.0);
+  vtkGetMacro(MinimumImageSampleDistance, double);
+  vtkSetClampMacro(MaximumImageSampleDistance, double, 1.0, 64.0);
+  vtkGetMacro(MaximumImageSampleDistance, double);
+  vtkSetClampMacro(InteractiveFrameTime, double, 0.0, 1.0e6);
+  vtkGetMacro(InteractiveFrameTime, double);
+  ///@}
+
+  ///@{
+  /**
+   * Whether the last render was interactive, and the image sample distance it used (also in
+   * the statistics: "interactive", "image_sample_distance"; "image" is the size rendered,
+   * "viewport" the size drawn).
+   */
+  bool GetLastFrameInteractive();
+  double GetLastImageSampleDistance();
   ///@}
 
   ///@{
@@ -253,7 +310,8 @@ public:
    * exchange_partials, composite, collect, statistics, then draw), prepare_seconds (input
    * conversion, only when the input changed), cells {total, culled_frustum, culled_opacity,
    * invalid, visible, small, large, sampled}, samples, segments, partials, exact_tests,
-   * terminated_rays, peak_sample_bytes, image [W, H], samples_per_ray, depth_range, mode,
+   * terminated_rays, peak_sample_bytes, image [W, H] (rendered), viewport [W, H] (drawn over),
+   * interactive, image_sample_distance, samples_per_ray, depth_range, mode,
    * ranks, load_imbalance, bytes_sent, threshold, per_rank [...] (every rank's steps and
    * counters, the paper's Table 3), threads, smp_backend, exchange ("mpi" or "pairwise": how
    * the ranks' messages travelled, see ExchangeThroughMPI; "none" on one process), aborted
@@ -410,6 +468,13 @@ protected:
 
   int SamplesPerRay = 512;
   double TargetError = 0.5 / 255;
+  double ImageSampleDistance = 1;
+  double InteractiveUpdateRate = 1;
+  int InteractiveSamplesPerRay = 128;
+  bool AutoAdjustSampleDistances = true;
+  double MinimumImageSampleDistance = 1;
+  double MaximumImageSampleDistance = 8;
+  double InteractiveFrameTime = 0;
   int VectorMode = DISABLED;
   int VectorComponent = 0;
   double EarlyRayTerminationOpacity = 0.999;
@@ -436,7 +501,9 @@ private:
   struct FrameSetup;
   bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, bool parallel, FrameSetup& setup);
   bool RunFrame(const FrameSetup& setup, bool parallel);
-  void DrawImage(vtkRenderer* ren, int width, int height);
+  void DrawImage(vtkRenderer* ren, int width, int height, bool smooth);
+  /** Still or interactive, image sample distance, samples (collective in parallel). */
+  HvrFrameQuality ChooseFrameQuality(vtkRenderer* ren, bool parallel);
   void ReportFrame(double startSeconds);
 
   struct Internals;

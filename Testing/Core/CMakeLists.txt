@@ -4,6 +4,7 @@ add_executable(HybridVolumeCoreTests
   TestAutoSamples.cxx
   TestExact.cxx
   TestExactIntegral.cxx
+  TestInteractive.cxx
   TestKernels.cxx
   TestPartials.cxx
   TestPredicates.cxx
