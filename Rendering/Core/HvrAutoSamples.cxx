@@ -10,10 +10,15 @@ std::vector<uint8_t> PilotBlocks(int nx, int ny, int stride)
   nx = std::max(nx, 0);
   ny = std::max(ny, 0);
   std::vector<uint8_t> blocks(static_cast<size_t>(nx) * ny, 1);
+  // The coarsest lattice up to `stride` that still holds 16 pilot blocks.
   stride = std::max(stride, 1);
-  if (nx * ny < 16 * stride * stride)
+  while (stride > 1 && (nx / stride) * (ny / stride) < 16)
   {
-    return blocks; // too few blocks to leave any out
+    --stride;
+  }
+  if (stride == 1)
+  {
+    return blocks;
   }
   const int off = stride / 2;
   for (int by = 0; by < ny; ++by)
@@ -95,7 +100,8 @@ SampleChoice ChooseFromPilots(const std::vector<float>& exact,
   }
   p = std::min(std::max(p, 1.0), 2.0);
   c.Order = p;
-  const double target = std::max(options.TargetError, 1e-12);
+  // Aim below the target: the pilots see a sample of the pixels.
+  const double target = std::max(options.TargetError * options.Margin, 1e-12);
   double s = e1 > 0 ? s1 * std::pow(e1 / target, 1.0 / p)
                     : s0 * std::pow(std::max(e0, 0.0) / target, 1.0 / p);
   s = std::ceil(std::min(std::max(s, 1.0), 1e9));

@@ -29,7 +29,8 @@ struct AutoSamplesOptions
   int MaxSamples = 8192;
   double Quantile = 0.97; ///< of the covered pilot pixels that must meet the target
   int PilotSamples[2] = { 64, 256 };
-  int PilotStride = 4; ///< one image block in PilotStride x PilotStride is a pilot block
+  int PilotStride = 4;  ///< one image block in PilotStride x PilotStride is a pilot block
+  double Margin = 0.85; ///< the fit aims at Margin x TargetError
 };
 
 struct SampleChoice
@@ -45,7 +46,7 @@ struct SampleChoice
 };
 
 /// The pilot blocks of an nx x ny grid of image blocks (row-major, 1: pilot): one in
-/// stride x stride, or every block of a grid too small for that to hold 16 blocks.
+/// s x s, s the largest stride up to `stride` that leaves at least 16 pilot blocks.
 std::vector<uint8_t> PilotBlocks(int nx, int ny, int stride);
 
 /// The choice from the pilots' W x H premultiplied RGBA images (the exact one and the sampled

@@ -224,7 +224,7 @@ void Frame::AssessCells()
   this->Assess.AutoSamples = false;
   this->Assess.Depth = MakeDepthSampling(r[0],
     -r[1],
-    this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay()
+    this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay(r[0], -r[1])
                                                   : o.Sampling.SamplesPerRay);
   if (o.Progress)
   {
@@ -232,7 +232,68 @@ void Frame::AssessCells()
   }
 }
 
-int Frame::ChooseSamplesPerRay()
+bool Frame::RenderPilots(double zmin,
+  double zmax,
+  const std::vector<uint8_t>& blocks,
+  std::vector<float> (&rgba)[3])
+{
+  const AutoSamplesOptions& ao = this->Options.AutoSamples;
+  const int samples[3] = { 512, ao.PilotSamples[0], ao.PilotSamples[1] };
+  const Integration modes[3] = { Integration::Exact, Integration::Sampled, Integration::Sampled };
+  bool ok = true;
+  if (this->Ranks == 1)
+  {
+    // The assessed cells, sampled in the pilot blocks and composited here.
+    SamplerOptions so = this->Options.Sampling;
+    so.TileMask = &blocks;
+    so.CellMask = nullptr;
+    so.Progress = nullptr;
+    so.TerminationOpacity = 2.f; // the whole integral: termination is not an error
+    for (int i = 0; i < 3 && ok; ++i)
+    {
+      so.Integration = modes[i];
+      so.SamplesPerRay = std::max(1, samples[i]);
+      SampleStats ss;
+      std::string error;
+      ok = this->Cells.Sample(*this->Mesh,
+        *this->V,
+        *this->TF,
+        MakeDepthSampling(zmin, zmax, so.SamplesPerRay),
+        so,
+        *this->For,
+        this->PilotPartials,
+        ss,
+        error);
+      CompositeStats cs;
+      CompositePartials(this->PilotPartials, *this->For, rgba[i], cs);
+    }
+    return ok;
+  }
+  // Several ranks: three frames of their own on the pilot blocks, collected on rank 0.
+  FrameOptions po = this->Options;
+  po.Mode = Mode::ObjectOrder;
+  po.CollectRank = 0;
+  po.Progress = nullptr;
+  po.Abort = nullptr;
+  po.OnlyBlocks = &blocks;
+  po.Sampling.TerminationOpacity = 2.f;
+  if (!this->Pilot)
+  {
+    this->Pilot.reset(new Frame);
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    po.Sampling.Integration = modes[i];
+    po.Sampling.SamplesPerRay = std::max(1, samples[i]);
+    FrameResult r;
+    ok =
+      this->Pilot->Render(*this->Mesh, *this->V, *this->TF, po, *this->Comm, *this->For, r) && ok;
+    rgba[i].swap(r.RGBA);
+  }
+  return ok;
+}
+
+int Frame::ChooseSamplesPerRay(double zmin, double zmax)
 {
   // Collective: every rank gets here (the ranks agreed on SamplesPerRay <= 0).
   Assessment& a = this->Assess;
@@ -244,36 +305,16 @@ int Frame::ChooseSamplesPerRay()
     a.Samples.Bound = "exact integration";
     return a.Samples.Samples;
   }
-  // Three pilot frames on a lattice of blocks, collected on rank 0, which chooses.
+  // Three pilots on a lattice of blocks; rank 0 measures and chooses.
   const AutoSamplesOptions& ao = this->Options.AutoSamples;
   const TileGrid grid = MakeTileGrid(this->W, this->H, TileEdge(this->Options.Sampling.TileSize));
   const std::vector<uint8_t> blocks = PilotBlocks(grid.NX, grid.NY, ao.PilotStride);
-  FrameOptions po = this->Options;
-  po.Mode = Mode::ObjectOrder;
-  po.CollectRank = 0;
-  po.Progress = nullptr;
-  po.Abort = nullptr;
-  po.OnlyBlocks = &blocks;
-  po.Sampling.TerminationOpacity = 2.f; // the whole integral: termination is not an error
-  if (!this->Pilot)
-  {
-    this->Pilot.reset(new Frame);
-  }
-  FrameResult pilots[3];
-  const int samples[3] = { 512, ao.PilotSamples[0], ao.PilotSamples[1] };
-  bool ok = true;
-  for (int i = 0; i < 3; ++i)
-  {
-    po.Sampling.Integration = i == 0 ? Integration::Exact : Integration::Sampled;
-    po.Sampling.SamplesPerRay = std::max(1, samples[i]);
-    ok = this->Pilot->Render(
-           *this->Mesh, *this->V, *this->TF, po, *this->Comm, *this->For, pilots[i]) &&
-      ok;
-  }
+  std::vector<float> pilots[3];
+  const bool ok = this->RenderPilots(zmin, zmax, blocks, pilots);
   double choice[6] = { 0, 0, 0, 0, 0, 0 };
   if (this->Rank == 0 && ok)
   {
-    a.Samples = ChooseFromPilots(pilots[0].RGBA, pilots[1].RGBA, pilots[2].RGBA, ao);
+    a.Samples = ChooseFromPilots(pilots[0], pilots[1], pilots[2], ao);
     const char* bounds[] = { "target error", "minimum", "maximum", "no visible cells" };
     int code = 0;
     while (code < 3 && a.Samples.Bound != bounds[code])

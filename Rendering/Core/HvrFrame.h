@@ -153,7 +153,11 @@ private:
   void Fail(const std::string& message);
   std::function<bool(double)> SamplingProgress(double from, double to);
   void AgreeToStop();
-  int ChooseSamplesPerRay();
+  int ChooseSamplesPerRay(double zmin, double zmax);
+  bool RenderPilots(double zmin,
+    double zmax,
+    const std::vector<uint8_t>& blocks,
+    std::vector<float> (&rgba)[3]);
   void Reduce(double* values, int n, ReduceOp op);
   bool Exchange(const std::vector<Bytes>& out, std::vector<Bytes>& in, std::string& error);
   void Gather(const Bytes& mine, std::vector<Bytes>& all, int root);
@@ -188,7 +192,8 @@ private:
   std::vector<Partial> OwnPartials;
   TileImage OwnTile;
   std::vector<Bytes> Outbox, Inbox;
-  std::unique_ptr<Frame> Pilot; // the pilot frames of automatic samples per ray
+  std::unique_ptr<Frame> Pilot; // the pilot frames of automatic samples per ray (parallel)
+  PartialImage PilotPartials;   // and their partials (one rank)
 };
 
 /// One process: a Frame on a one-rank communicator.
