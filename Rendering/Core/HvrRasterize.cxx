@@ -79,7 +79,7 @@ void RasterizeCellReference(const View& view,
   }
 }
 
-void RasterizeCellExact(const View& view,
+void RasterizeCellExactReference(const View& view,
   const DepthSampling& ds,
   const TetSetup& t,
   const RasterCell& cell,

@@ -14,8 +14,8 @@
 // per-face derivation (four divisions per pixel), and RasterizeCell, which evaluates the face
 // bounds as affine functions of the pixel (in 1/z for perspective, in z for parallel
 // projection: the divisions move to the cell's set-up) and is the one the sampler runs.
-// In exact integration mode (RasterizeCellExact) a segment is instead the ray's interval of
-// depth inside the cell, not a run of samples.
+// In exact integration mode (RasterizeCellExactReference, and RasterizeCellExact, its SIMD
+// twin) a segment is instead the ray's interval of depth inside the cell, not a run of samples.
 #ifndef HvrRasterize_h
 #define HvrRasterize_h
 
@@ -93,7 +93,18 @@ void RasterizeCell(const View& view,
 /// bounds whose ray meets the cell's interior over a positive length, from the faces' plane
 /// functions (no margin: where a piece starts and ends to within rounding does not matter to
 /// an integral, unlike which cell a sample belongs to). `lastDepth` (tile pixels, optional)
-/// is the view depth beyond which a ray takes nothing (opaque geometry).
+/// is the view depth beyond which a ray takes nothing (opaque geometry). The per-pixel
+/// reference.
+void RasterizeCellExactReference(const View& view,
+  const DepthSampling& depth,
+  const TetSetup& t,
+  const RasterCell& cell,
+  const RasterTile& tile,
+  const float* lastDepth,
+  std::vector<ExactSegment>& out);
+
+/// The same pieces, bit for bit, a vector of pixels at a time (HvrRasterizeSIMD.cxx); the one
+/// the sampler runs. `lastDepth` needs no padding.
 void RasterizeCellExact(const View& view,
   const DepthSampling& depth,
   const TetSetup& t,

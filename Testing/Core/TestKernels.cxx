@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -284,4 +285,131 @@ TEST(Kernels, BoundsCoverPixelCentresOnTheBoxEdges)
   }
   EXPECT_GT(onEdges, 8 * 30); // the rays just inside the edges do hold samples
   EXPECT_EQ(res.Stats.Totals().Sampling.Samples, expected);
+}
+
+namespace
+{
+using ExactKey = std::tuple<uint32_t, int32_t, float, float, float, float>;
+std::vector<ExactKey> ExactKeys(const std::vector<hvr::ExactSegment>& s)
+{
+  std::vector<ExactKey> k;
+  for (const auto& g : s)
+  {
+    k.emplace_back(g.Pixel, g.First, g.ZIn, g.ZOut, g.Value, g.Slope);
+  }
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+// Rasterizes every cell of `mesh` for the exact integration with both rasterizers, into
+// tiles of odd sizes (partial vectors at every row's end), some rays done, some stopped at a
+// depth; returns the number of pieces.
+int64_t CompareExactRasterizers(const hvrtest::OwnedMesh& mesh,
+  const hvr::View& view,
+  int samples,
+  std::mt19937& rng)
+{
+  const hvr::TetMesh m = mesh.View();
+  std::vector<double> vp(mesh.Points.size());
+  for (size_t i = 0; i < vp.size(); i += 3)
+  {
+    view.ToView(&mesh.Points[i], &vp[i]);
+  }
+  const hvr::DepthSampling ds = hvr::MakeDepthSampling(1.5, 4.5, samples);
+  std::vector<double> ra(view.Width() + hvr::RasterPadding), rb(view.Height());
+  for (int x = 0; x < view.Width() + hvr::RasterPadding; ++x)
+  {
+    ra[x] = view.RayA(std::min(x, view.Width() - 1));
+  }
+  for (int y = 0; y < view.Height(); ++y)
+  {
+    rb[y] = view.RayB(y);
+  }
+  int64_t pieces = 0;
+  const int T = 13; // tile edge
+  for (int ty = 0; ty < view.Height(); ty += T)
+  {
+    for (int tx = 0; tx < view.Width(); tx += T)
+    {
+      hvr::RasterTile tile;
+      tile.X0 = tx;
+      tile.Y0 = ty;
+      tile.W = std::min(T, view.Width() - tx);
+      tile.H = std::min(T, view.Height() - ty);
+      const size_t npix = static_cast<size_t>(tile.W) * tile.H;
+      std::vector<int32_t> last(npix + hvr::RasterPadding, -1);
+      std::vector<float> depth(npix); // exactly npix: the SIMD one must not read beyond
+      std::uniform_real_distribution<float> z(1.0f, 5.0f);
+      for (size_t i = 0; i < npix; ++i)
+      {
+        last[i] = rng() % 5 == 0 ? -1 : samples - 1;
+        depth[i] = rng() % 3 == 0 ? z(rng) : std::numeric_limits<float>::infinity();
+      }
+      tile.LastSample = last.data();
+      tile.RayA = ra.data();
+      tile.RayB = rb.data();
+      for (int64_t c = 0; c < m.NumberOfTets; ++c)
+      {
+        hvr::TetSetup t;
+        if (!t.Init(m, vp.data(), c))
+        {
+          continue;
+        }
+        hvr::RasterCell rc;
+        rc.X0 = tile.X0 + static_cast<int>(rng() % 3);
+        rc.Y0 = tile.Y0;
+        rc.X1 = tile.X0 + tile.W - 1;
+        rc.Y1 = tile.Y0 + tile.H - 1 - static_cast<int>(rng() % 2);
+        rc.K0 = 0;
+        rc.K1 = samples - 1;
+        const float* limits[2] = { nullptr, depth.data() };
+        for (const float* limit : limits)
+        {
+          std::vector<hvr::ExactSegment> ref, fast;
+          hvr::RasterizeCellExactReference(view, ds, t, rc, tile, limit, ref);
+          hvr::RasterizeCellExact(view, ds, t, rc, tile, limit, fast);
+          EXPECT_EQ(ExactKeys(ref), ExactKeys(fast)) << "cell " << c << " tile " << tx << "," << ty;
+          pieces += static_cast<int64_t>(ref.size());
+        }
+      }
+    }
+  }
+  return pieces;
+}
+} // namespace
+
+// The SIMD exact rasterizer computes what the reference does, operation for operation: the
+// same pieces to the bit (no tolerance), in perspective and parallel projection, on rays in
+// the face planes of an aligned block and on the constant-scalar cells.
+TEST(Kernels, SIMDExactRasterizerMakesTheReferencePieces)
+{
+  std::mt19937 rng(11);
+  const double lo[3] = { -0.8, -0.7, -0.6 }, hi[3] = { 0.7, 0.8, 0.9 };
+  const auto mesh = hvrtest::HexBlock(
+    3,
+    lo,
+    hi,
+    [](double x, double y, double z) { return 0.5 + 0.3 * std::sin(3 * x + y - z); },
+    true,
+    5);
+  int64_t pieces = 0;
+  for (bool ortho : { false, true })
+  {
+    for (int trial = 0; trial < 3; ++trial)
+    {
+      pieces += CompareExactRasterizers(mesh, RandomView(rng, ortho, 37 + trial, 29), 100, rng);
+    }
+  }
+  hvr::Camera cam;
+  cam.Position[2] = -3;
+  cam.Parallel = true;
+  cam.ParallelScale = 1.0;
+  cam.Near = 0.5;
+  cam.Far = 10;
+  hvr::View axis;
+  ASSERT_TRUE(axis.Set(cam, 32, 32));
+  const double blo[3] = { -0.5, -0.5, -0.5 }, bhi[3] = { 0.5, 0.5, 0.5 };
+  pieces += CompareExactRasterizers(
+    hvrtest::HexBlock(4, blo, bhi, [](double, double, double) { return 0.5; }), axis, 64, rng);
+  EXPECT_GT(pieces, 10000);
 }
