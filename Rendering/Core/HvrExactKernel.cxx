@@ -48,6 +48,11 @@ int64_t IntegrateRay(const TransferFunction& tf,
     const double sEnd = s0 + ds * (z1 - z0);
     int k = tf.ModelInterval(s0);
     const int kEnd = tf.ModelInterval(sEnd);
+    if (T > stopT && tf.ModelTransparent(std::min(k, kEnd), std::max(k, kEnd)))
+    {
+      ray.ZLast = s.ZOut; // nothing to integrate (measured: half of the segments at zoom-out)
+      continue;
+    }
     const int step = kEnd >= k ? 1 : -1;
     double za = z0, sa = s0;
     double va[4];

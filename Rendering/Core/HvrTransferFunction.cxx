@@ -83,6 +83,7 @@ bool TransferFunction::Set(double lo,
   {
     this->NextVisible[i] = this->Tau[i] > 0 ? static_cast<int>(i) : this->NextVisible[i + 1];
   }
+  this->ModelNextVisible = this->NextVisible; // the breakpoints are the entries
   return true;
 }
 
@@ -154,30 +155,11 @@ bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<
   return true;
 }
 
-int TransferFunction::ModelInterval(double s) const
+int TransferFunction::OwnModelInterval(double s) const
 {
   const int m = static_cast<int>(this->ModelX.size());
-  if (!this->OwnModel)
-  {
-    // Equidistant breakpoints.
-    const double x = (s - this->Lo) / (this->Hi - this->Lo) * (m - 1);
-    const int i = x > 0 ? (x < m - 1 ? static_cast<int>(x) : m - 2) : 0;
-    return i;
-  }
   const auto it = std::upper_bound(this->ModelX.begin(), this->ModelX.end(), s);
   const int i = static_cast<int>(it - this->ModelX.begin()) - 1;
   return std::min(std::max(i, 0), m - 2);
-}
-
-void TransferFunction::ModelValue(int i, double s, double out[4]) const
-{
-  const double x0 = this->ModelX[i], x1 = this->ModelX[i + 1];
-  const double sc = std::min(std::max(s, this->ModelX.front()), this->ModelX.back());
-  const double f = std::min(std::max((sc - x0) / (x1 - x0), 0.0), 1.0);
-  const double* v0 = &this->ModelV[4 * i];
-  for (int c = 0; c < 4; ++c)
-  {
-    out[c] = v0[c] + f * (v0[4 + c] - v0[c]);
-  }
 }
 } // namespace hvr

@@ -8,6 +8,7 @@
 #ifndef HvrTransferFunction_h
 #define HvrTransferFunction_h
 
+#include <algorithm>
 #include <vector>
 
 namespace hvr
@@ -86,11 +87,34 @@ public:
   /// distance is given as the opacity a; tau = a / unitDistance as in Set()).
   bool SetModel(const std::vector<double>& x, const std::vector<double>& rgba);
   bool HasOwnModel() const { return this->OwnModel; }
-  /// Interval i (0 .. m-2) with X_i <= s < X_i+1, clamped to the ends.
-  int ModelInterval(double s) const;
+  /// Interval i (0 .. m-2) with X_i <= s < X_i+1, clamped to the ends (inline: the exact
+  /// kernel asks twice per segment).
+  int ModelInterval(double s) const
+  {
+    if (this->OwnModel)
+    {
+      return this->OwnModelInterval(s);
+    }
+    // Equidistant breakpoints.
+    const int m = static_cast<int>(this->ModelX.size());
+    const double x = (s - this->Lo) / (this->Hi - this->Lo) * (m - 1);
+    return x > 0 ? (x < m - 1 ? static_cast<int>(x) : m - 2) : 0;
+  }
   double ModelBreakpoint(int i) const { return this->ModelX[i]; }
   /// (r, g, b, tau) at s by the linear function of interval i (s clamped to [X_0, X_m-1]).
-  void ModelValue(int interval, double s, double out[4]) const;
+  void ModelValue(int i, double s, double out[4]) const
+  {
+    const double x0 = this->ModelX[i], x1 = this->ModelX[i + 1];
+    const double sc = std::min(std::max(s, this->ModelX.front()), this->ModelX.back());
+    const double f = std::min(std::max((sc - x0) / (x1 - x0), 0.0), 1.0);
+    const double* v0 = &this->ModelV[4 * i];
+    for (int c = 0; c < 4; ++c)
+    {
+      out[c] = v0[c] + f * (v0[4 + c] - v0[c]);
+    }
+  }
+  /// True if tau is zero over the intervals i0 .. i1 (i0 <= i1): at all their breakpoints.
+  bool ModelTransparent(int i0, int i1) const { return this->ModelNextVisible[i0] > i1 + 1; }
   ///@}
 
   /// True if every scalar maps to zero opacity.
@@ -100,6 +124,7 @@ public:
   }
 
 private:
+  int OwnModelInterval(double s) const;
   double Lo = 0, Hi = 1;
   float LoF = 0, ScaleF = 1, LastF = 1;
   int Last = 1;
