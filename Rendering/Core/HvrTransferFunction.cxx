@@ -151,15 +151,44 @@ bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<
     this->ModelNextVisible[i] =
       this->ModelV[4 * i + 3] > 0 ? static_cast<int>(i) : this->ModelNextVisible[i + 1];
   }
+  // Bins for OwnModelInterval: about four per interval, each the interval of its lower edge.
+  const int bins = static_cast<int>(std::min<size_t>(std::max<size_t>(4 * m, 64), 4096));
+  const double width = (x.back() - x.front()) / bins;
+  this->ModelBinScale = 1.0 / width;
+  this->ModelBins.resize(bins);
+  for (int j = 0; j < bins; ++j)
+  {
+    const auto it = std::upper_bound(x.begin(), x.end(), x.front() + j * width);
+    this->ModelBins[j] =
+      std::min(std::max(static_cast<int>(it - x.begin()) - 1, 0), static_cast<int>(m) - 2);
+  }
   this->OwnModel = true;
   return true;
 }
 
+// The interval of s by the bins of uniform width over [X_0, X_m-1] (SetModel): the bin's
+// interval, then corrected by a step each way until X_i <= s < X_i+1 (so the answer is the
+// search's whatever the rounding of the bin index), instead of a binary search (5% of an
+// exact frame, Enzo 200K, 512x512).
 int TransferFunction::OwnModelInterval(double s) const
 {
   const int m = static_cast<int>(this->ModelX.size());
-  const auto it = std::upper_bound(this->ModelX.begin(), this->ModelX.end(), s);
-  const int i = static_cast<int>(it - this->ModelX.begin()) - 1;
-  return std::min(std::max(i, 0), m - 2);
+  if (std::isnan(s))
+  {
+    return m - 2; // as std::upper_bound: nothing compares
+  }
+  const double* x = this->ModelX.data();
+  const double u = (s - x[0]) * this->ModelBinScale;
+  const int bins = static_cast<int>(this->ModelBins.size());
+  int i = this->ModelBins[u > 0 ? (u < bins ? static_cast<int>(u) : bins - 1) : 0];
+  while (i > 0 && x[i] > s)
+  {
+    --i;
+  }
+  while (i < m - 2 && x[i + 1] <= s)
+  {
+    ++i;
+  }
+  return i;
 }
 } // namespace hvr

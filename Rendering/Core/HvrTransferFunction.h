@@ -135,6 +135,8 @@ private:
   bool OwnModel = false;
   std::vector<double> ModelX, ModelV; // breakpoints, and (r, g, b, tau) at each
   std::vector<int> ModelNextVisible;  // smallest j >= i with tau_j > 0, or m
+  std::vector<int> ModelBins;         // own model: the interval at each bin's lower edge
+  double ModelBinScale = 1;           // bins per unit scalar
   std::vector<float> Tau;
   std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
 };

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -160,4 +161,58 @@ TEST(TransferFunction, CullingIsExactForTheInterpolatedTable)
   EXPECT_NEAR(tau, 0.05f, 1e-6f);
   hvr::TransferFunction bad;
   EXPECT_FALSE(bad.Set(0, 1, rgb, op, 0.0)); // zero unit distance
+}
+
+// The model's interval look-up by uniform bins (OwnModelInterval) must give what the binary
+// search gives, for clustered and spread breakpoints, scalars on the breakpoints, between
+// them, beyond the ends and NaN; ModelTransparent says whether tau is zero over intervals.
+TEST(TransferFunction, ModelIntervalIsTheSearchAndTransparencyFollowsTheNodes)
+{
+  std::mt19937 rng(3);
+  std::vector<float> op(4, 1.f), rgb(12, 1.f);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    const int m = 2 + static_cast<int>(rng() % 40);
+    std::vector<double> x(m), rgba(4 * m, 0.5);
+    double at = -3 + 0.1 * trial;
+    for (int i = 0; i < m; ++i)
+    {
+      // Mostly tiny steps with a few huge ones: many breakpoints share a bin.
+      at += rng() % 4 == 0 ? std::ldexp(1.0, static_cast<int>(rng() % 8)) : 1e-9 * (1 + rng() % 9);
+      x[i] = at;
+      rgba[4 * i + 3] = i % 3 == 1 ? 0.5 : 0.0;
+    }
+    hvr::TransferFunction tf;
+    ASSERT_TRUE(tf.Set(0, 1, rgb, op, 1.0));
+    ASSERT_TRUE(tf.SetModel(x, rgba));
+    std::vector<double> probes = { x[0] - 1, x.back() + 1, std::nan("") };
+    std::uniform_real_distribution<double> u(x[0] - 0.5, x.back() + 0.5);
+    for (int i = 0; i < m; ++i)
+    {
+      probes.push_back(x[i]);
+      probes.push_back(std::nextafter(x[i], -1e300));
+      probes.push_back(std::nextafter(x[i], 1e300));
+    }
+    for (int i = 0; i < 200; ++i)
+    {
+      probes.push_back(u(rng));
+    }
+    for (double s : probes)
+    {
+      const int search = static_cast<int>(std::upper_bound(x.begin(), x.end(), s) - x.begin()) - 1;
+      ASSERT_EQ(tf.ModelInterval(s), std::min(std::max(search, 0), m - 2)) << "s = " << s;
+    }
+    for (int i0 = 0; i0 + 1 < m; ++i0)
+    {
+      for (int i1 = i0; i1 + 1 < m; ++i1)
+      {
+        bool zero = true;
+        for (int j = i0; j <= i1 + 1; ++j)
+        {
+          zero = zero && rgba[4 * j + 3] == 0;
+        }
+        ASSERT_EQ(tf.ModelTransparent(i0, i1), zero) << i0 << " " << i1;
+      }
+    }
+  }
 }
