@@ -242,6 +242,28 @@ int BeginTile(const Sampler::Job& job, const RasterTile& tile, Scratch<typename 
   return done;
 }
 
+// Removes the segments from `begin` on whose attenuation is zero all along (the test of
+// IntegrateRay, on the same values): they would only extend a ray's open partial, which then
+// ends before them and another opens after (more partials, the same picture to float
+// rounding). Measured on Enzo 1M at zoom-out, 1024x1024: 57M segments, 31M of them
+// transparent, every one stored, grouped, sorted and visited before.
+void DropTransparent(const TransferFunction& tf, size_t begin, std::vector<ExactSegment>& batch)
+{
+  size_t kept = begin;
+  for (size_t i = begin; i < batch.size(); ++i)
+  {
+    const ExactSegment& g = batch[i];
+    const double s0 = g.Value,
+                 sEnd = s0 + static_cast<double>(g.Slope) * (static_cast<double>(g.ZOut) - g.ZIn);
+    const int k0 = tf.ModelInterval(s0), k1 = tf.ModelInterval(sEnd);
+    if (!tf.ModelTransparent(std::min(k0, k1), std::max(k0, k1)))
+    {
+      batch[kept++] = g;
+    }
+  }
+  batch.resize(kept);
+}
+
 // Rasterizes the cells of one bin (tile, chunk) into s.Batch, nearest first: a pixel's
 // segments then come nearly in depth order, and ordering them is nearly free (measured at
 // zoom-in on the 1M-cell scene: the per-pixel insertion sort took 14% of a frame unsorted).
@@ -286,6 +308,10 @@ void RasterizeBin(const Sampler::Job& job,
     if (s.Batch.size() > before)
     {
       touched[cells[e]].store(1, std::memory_order_relaxed);
+    }
+    if constexpr (std::is_same<Mode, ExactMode>::value)
+    {
+      DropTransparent(*job.TF, before, s.Batch);
     }
   }
 }
