@@ -264,6 +264,29 @@ void DropTransparent(const TransferFunction& tf, size_t begin, std::vector<Exact
   batch.resize(kept);
 }
 
+// False if no segment of the cell can be transparent: no transparent interval of the model
+// within one interval of the cell's scalar range (a margin for the rounding of the segments'
+// scalars; a transparent segment kept is harmless, IntegrateRay skips it).
+bool MayBeTransparent(const TransferFunction& tf, const TetMesh& mesh, int64_t tet)
+{
+  float lo, hi;
+  if (mesh.CellScalars)
+  {
+    lo = hi = mesh.Scalars[tet];
+  }
+  else
+  {
+    lo = hi = mesh.Scalars[mesh.PointId(tet, 0)];
+    for (int k = 1; k < 4; ++k)
+    {
+      const float v = mesh.Scalars[mesh.PointId(tet, k)];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  return tf.ModelAnyTransparent(tf.ModelInterval(lo) - 1, tf.ModelInterval(hi) + 1);
+}
+
 // Rasterizes the cells of one bin (tile, chunk) into s.Batch, nearest first: a pixel's
 // segments then come nearly in depth order, and ordering them is nearly free (measured at
 // zoom-in on the 1M-cell scene: the per-pixel insertion sort took 14% of a frame unsorted).
@@ -311,7 +334,10 @@ void RasterizeBin(const Sampler::Job& job,
     }
     if constexpr (std::is_same<Mode, ExactMode>::value)
     {
-      DropTransparent(*job.TF, before, s.Batch);
+      if (MayBeTransparent(*job.TF, *job.Mesh, r.Tet()))
+      {
+        DropTransparent(*job.TF, before, s.Batch);
+      }
     }
   }
 }

@@ -83,7 +83,7 @@ bool TransferFunction::Set(double lo,
   {
     this->NextVisible[i] = this->Tau[i] > 0 ? static_cast<int>(i) : this->NextVisible[i + 1];
   }
-  this->ModelNextVisible = this->NextVisible; // the breakpoints are the entries
+  this->SetModelTables();
   return true;
 }
 
@@ -145,13 +145,18 @@ bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<
       this->ModelV[4 * i + c] = c < 3 ? clamped : clamped / this->UnitDistance;
     }
   }
-  this->ModelNextVisible.assign(m + 1, static_cast<int>(m));
-  for (size_t i = m; i-- > 0;)
-  {
-    this->ModelNextVisible[i] =
-      this->ModelV[4 * i + 3] > 0 ? static_cast<int>(i) : this->ModelNextVisible[i + 1];
-  }
-  // Bins for OwnModelInterval: about four per interval, each the interval of its lower edge.
+  this->SetModelTables();
+  this->OwnModel = true;
+  return true;
+}
+
+// The look-up tables of the model: the bins of BinnedModelInterval (about four per interval,
+// each the interval of its lower edge), the next visible breakpoint and the count of
+// transparent intervals.
+void TransferFunction::SetModelTables()
+{
+  const std::vector<double>& x = this->ModelX;
+  const size_t m = x.size();
   const int bins = static_cast<int>(std::min<size_t>(std::max<size_t>(4 * m, 64), 4096));
   const double width = (x.back() - x.front()) / bins;
   this->ModelBinScale = 1.0 / width;
@@ -162,33 +167,17 @@ bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<
     this->ModelBins[j] =
       std::min(std::max(static_cast<int>(it - x.begin()) - 1, 0), static_cast<int>(m) - 2);
   }
-  this->OwnModel = true;
-  return true;
-}
-
-// The interval of s by the bins of uniform width over [X_0, X_m-1] (SetModel): the bin's
-// interval, then corrected by a step each way until X_i <= s < X_i+1 (so the answer is the
-// search's whatever the rounding of the bin index), instead of a binary search (5% of an
-// exact frame, Enzo 200K, 512x512).
-int TransferFunction::OwnModelInterval(double s) const
-{
-  const int m = static_cast<int>(this->ModelX.size());
-  if (std::isnan(s))
+  this->ModelNextVisible.assign(m + 1, static_cast<int>(m));
+  for (size_t i = m; i-- > 0;)
   {
-    return m - 2; // as std::upper_bound: nothing compares
+    this->ModelNextVisible[i] =
+      this->ModelV[4 * i + 3] > 0 ? static_cast<int>(i) : this->ModelNextVisible[i + 1];
   }
-  const double* x = this->ModelX.data();
-  const double u = (s - x[0]) * this->ModelBinScale;
-  const int bins = static_cast<int>(this->ModelBins.size());
-  int i = this->ModelBins[u > 0 ? (u < bins ? static_cast<int>(u) : bins - 1) : 0];
-  while (i > 0 && x[i] > s)
+  this->ModelTransparentBefore.assign(m, 0);
+  for (size_t i = 0; i + 1 < m; ++i)
   {
-    --i;
+    this->ModelTransparentBefore[i + 1] = this->ModelTransparentBefore[i] +
+      (this->ModelTransparent(static_cast<int>(i), static_cast<int>(i)) ? 1 : 0);
   }
-  while (i < m - 2 && x[i + 1] <= s)
-  {
-    ++i;
-  }
-  return i;
 }
 } // namespace hvr

@@ -93,7 +93,7 @@ public:
   {
     if (this->OwnModel)
     {
-      return this->OwnModelInterval(s);
+      return this->BinnedModelInterval(s);
     }
     // Equidistant breakpoints.
     const int m = static_cast<int>(this->ModelX.size());
@@ -115,6 +115,14 @@ public:
   }
   /// True if tau is zero over the intervals i0 .. i1 (i0 <= i1): at all their breakpoints.
   bool ModelTransparent(int i0, int i1) const { return this->ModelNextVisible[i0] > i1 + 1; }
+  /// True if one of the intervals i0 .. i1 (clamped to 0 .. m-2) is transparent.
+  bool ModelAnyTransparent(int i0, int i1) const
+  {
+    const int last = static_cast<int>(this->ModelX.size()) - 2;
+    i0 = std::max(i0, 0);
+    i1 = std::min(i1, last);
+    return i0 <= i1 && this->ModelTransparentBefore[i1 + 1] > this->ModelTransparentBefore[i0];
+  }
   ///@}
 
   /// True if every scalar maps to zero opacity.
@@ -124,7 +132,32 @@ public:
   }
 
 private:
-  int OwnModelInterval(double s) const;
+  // The own model's interval by uniform bins over [X_0, X_m-1] (SetModel): the bin's interval,
+  // then corrected by a step each way until X_i <= s < X_i+1 (so the answer is the binary
+  // search's whatever the rounding of the bin index; the search took 5% of an exact frame,
+  // Enzo 200K, 512x512).
+  int BinnedModelInterval(double s) const
+  {
+    const int m = static_cast<int>(this->ModelX.size());
+    if (s != s)
+    {
+      return m - 2; // NaN, as std::upper_bound: nothing compares
+    }
+    const double* x = this->ModelX.data();
+    const double u = (s - x[0]) * this->ModelBinScale;
+    const int bins = static_cast<int>(this->ModelBins.size());
+    int i = this->ModelBins[u > 0 ? (u < bins ? static_cast<int>(u) : bins - 1) : 0];
+    while (i > 0 && x[i] > s)
+    {
+      --i;
+    }
+    while (i < m - 2 && x[i + 1] <= s)
+    {
+      ++i;
+    }
+    return i;
+  }
+  void SetModelTables();
   double Lo = 0, Hi = 1;
   float LoF = 0, ScaleF = 1, LastF = 1;
   int Last = 1;
@@ -133,10 +166,11 @@ private:
   std::vector<float> Pairs[4];
   double UnitDistance = 1;
   bool OwnModel = false;
-  std::vector<double> ModelX, ModelV; // breakpoints, and (r, g, b, tau) at each
-  std::vector<int> ModelNextVisible;  // smallest j >= i with tau_j > 0, or m
-  std::vector<int> ModelBins;         // own model: the interval at each bin's lower edge
-  double ModelBinScale = 1;           // bins per unit scalar
+  std::vector<double> ModelX, ModelV;      // breakpoints, and (r, g, b, tau) at each
+  std::vector<int> ModelNextVisible;       // smallest j >= i with tau_j > 0, or m
+  std::vector<int> ModelBins;              // own model: the interval at each bin's lower edge
+  std::vector<int> ModelTransparentBefore; // transparent intervals below i (m entries)
+  double ModelBinScale = 1;                // bins per unit scalar
   std::vector<float> Tau;
   std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
 };
