@@ -34,14 +34,17 @@ int64_t IntegrateRay(const TransferFunction& tf,
   std::vector<Partial>& closed)
 {
   int64_t pieces = 0;
+  double front = -1, stopT = 0; // stopT changes only when a partial closes (a division)
   for (int32_t i = 0; i < n && !ray.Done; ++i)
   {
     const ExactSegment& s = segs[i];
     ContinueOrOpen(ray, s.ZIn, closed);
     // The ray's opacity reaches `stop` when the open partial's transmittance falls to stopT.
-    const double front = ray.Front;
-    const double stopT =
-      stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
+    if (ray.Front != front)
+    {
+      front = ray.Front;
+      stopT = stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
+    }
     double T = ray.OpenT, R = ray.Open.R, G = ray.Open.G, B = ray.Open.B;
     // The pieces between the breakpoints the scalar crosses, in the ray's order.
     const double z0 = s.ZIn, z1 = s.ZOut, s0 = s.Value, ds = s.Slope;
