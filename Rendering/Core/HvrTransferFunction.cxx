@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hvr
 {
@@ -103,21 +104,22 @@ bool TransferFunction::AnyVisibleCoordinates(float x0, float x1) const
   {
     return false;
   }
-  if (this->OwnModel)
-  {
-    // The model's intervals the scalars [s0, s1] touch, one more on each side for the
-    // rounding of the coordinates: any of their breakpoints visible.
-    const int last = static_cast<int>(this->ModelX.size()) - 1;
-    const double s0 = this->Lo + x0 / this->ScaleF, s1 = this->Lo + x1 / this->ScaleF;
-    const int i0 = std::max(0, this->ModelInterval(s0) - 1);
-    const int i1 = std::min(last, this->ModelInterval(s1) + 2);
-    return this->ModelNextVisible[i0] <= i1;
-  }
   // Entries that the interpolation can touch for scalars in [smin, smax], one more on each
   // side for the rounding of the interpolated scalar.
   const int i0 = std::max(0, static_cast<int>(std::floor(x0)) - 1);
   const int i1 = std::min(this->Last, static_cast<int>(std::ceil(x1)) + 1);
-  return this->NextVisible[i0] <= i1;
+  const bool table = this->NextVisible[i0] <= i1;
+  if (!this->OwnModel || table)
+  {
+    return table;
+  }
+  // Own model: visible if the table is (sampled mode samples the table) or the model is
+  // (exact mode integrates it) within one table spacing of [x0, x1], far more than the
+  // rounding of the coordinates. (It was one model interval more on each side, which culled
+  // nothing of a medium preset's transparent tenth: 31M of 57M exact segments at Enzo 1M.)
+  const double s0 = this->Lo + (x0 - 1) / this->ScaleF, s1 = this->Lo + (x1 + 1) / this->ScaleF;
+  const int k0 = this->ModelInterval(s0), k1 = this->ModelInterval(s1);
+  return this->ModelNextVisible[k0] <= k1 + 1;
 }
 
 bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<double>& rgba)
@@ -172,6 +174,12 @@ void TransferFunction::SetModelTables()
   {
     this->ModelNextVisible[i] =
       this->ModelV[4 * i + 3] > 0 ? static_cast<int>(i) : this->ModelNextVisible[i + 1];
+  }
+  this->ModelInvWidth.resize(m - 1);
+  for (size_t i = 0; i + 1 < m; ++i)
+  {
+    // Finite even for a subnormal width: 0 times it is 0, as 0 divided by the width.
+    this->ModelInvWidth[i] = std::min(1.0 / (x[i + 1] - x[i]), std::numeric_limits<double>::max());
   }
   this->ModelTransparentBefore.assign(m, 0);
   for (size_t i = 0; i + 1 < m; ++i)

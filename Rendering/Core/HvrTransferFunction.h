@@ -81,7 +81,7 @@ public:
   /// constant beyond the ends. Set() makes the table's entries the breakpoints (so the exact
   /// mode integrates the function the sampled mode samples); SetModel() gives the transfer
   /// function's own nodes instead (when it is piecewise linear in RGB), and then the culling
-  /// (AnyVisible) follows the model.
+  /// (AnyVisible) keeps what the table or the model (within one table spacing) sees.
   ///@{
   /// x: m >= 2 increasing scalars; values: 4 m (r, g, b in [0, 1], opacity >= 0 per unit
   /// distance is given as the opacity a; tau = a / unitDistance as in Set()).
@@ -104,9 +104,9 @@ public:
   /// (r, g, b, tau) at s by the linear function of interval i (s clamped to [X_0, X_m-1]).
   void ModelValue(int i, double s, double out[4]) const
   {
-    const double x0 = this->ModelX[i], x1 = this->ModelX[i + 1];
+    const double x0 = this->ModelX[i];
     const double sc = std::min(std::max(s, this->ModelX.front()), this->ModelX.back());
-    const double f = std::min(std::max((sc - x0) / (x1 - x0), 0.0), 1.0);
+    const double f = std::min(std::max((sc - x0) * this->ModelInvWidth[i], 0.0), 1.0);
     const double* v0 = &this->ModelV[4 * i];
     for (int c = 0; c < 4; ++c)
     {
@@ -169,6 +169,7 @@ private:
   std::vector<double> ModelX, ModelV;      // breakpoints, and (r, g, b, tau) at each
   std::vector<int> ModelNextVisible;       // smallest j >= i with tau_j > 0, or m
   std::vector<int> ModelBins;              // own model: the interval at each bin's lower edge
+  std::vector<double> ModelInvWidth;       // 1 / (X_i+1 - X_i): ModelValue multiplies
   std::vector<int> ModelTransparentBefore; // transparent intervals below i (m entries)
   double ModelBinScale = 1;                // bins per unit scalar
   std::vector<float> Tau;

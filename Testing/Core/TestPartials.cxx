@@ -216,3 +216,25 @@ TEST(TransferFunction, ModelIntervalIsTheSearchAndTransparencyFollowsTheNodes)
     }
   }
 }
+
+// With its own model, a cell is culled when neither the table (sampled mode) nor the model
+// (exact mode) has opacity near its scalar range: a cell deep in a transparent stretch of
+// both is culled (one model interval of margin culled nothing there), one that only the
+// model sees is kept.
+TEST(TransferFunction, CullingWithItsOwnModelKeepsWhatTheTableOrTheModelSees)
+{
+  std::vector<float> op(11, 0.f), rgb(33, 1.f);
+  for (int i = 6; i < 11; ++i)
+  {
+    op[i] = 0.1f * (i - 5); // the table: transparent on [0, 0.5]
+  }
+  hvr::TransferFunction tf;
+  ASSERT_TRUE(tf.Set(0, 1, rgb, op, 1.0));
+  // The model: transparent on [0, 0.2], opaque from 0.21 on.
+  ASSERT_TRUE(tf.SetModel({ 0.0, 0.2, 0.21, 1.0 },
+    std::vector<double>{ 1, 1, 1, 0, 1, 1, 1, 0, 1, 1, 1, 0.5, 1, 1, 1, 0.5 }));
+  EXPECT_FALSE(tf.AnyVisible(0.0, 0.05)); // both transparent, well inside
+  EXPECT_TRUE(tf.AnyVisible(0.22, 0.25)); // the model sees it, the table does not
+  EXPECT_TRUE(tf.AnyVisible(0.7, 0.8));   // both see it
+  EXPECT_TRUE(tf.AnyVisible(0.1, 0.199)); // within a table spacing of the model's ramp
+}
