@@ -75,11 +75,12 @@ int64_t IntegrateRay(const TransferFunction& tf,
       const double a = va[3] * length, b = vb[3] * length;
       if (a > 0 || b > 0)
       {
-        const PieceIntegral p = IntegratePiece(a, b, va, vb);
-        R += T * p.Color[0];
-        G += T * p.Color[1];
-        B += T * p.Color[2];
-        T *= p.Transmittance;
+        // IntegratePiece, with the colours kept in registers (not passed through memory).
+        const PieceWeights w = ComputePieceWeights(a, b);
+        R += T * (w.Opacity * va[0] + w.Back * (vb[0] - va[0]));
+        G += T * (w.Opacity * va[1] + w.Back * (vb[1] - va[1]));
+        B += T * (w.Opacity * va[2] + w.Back * (vb[2] - va[2]));
+        T *= w.Transmittance;
         ++pieces;
       }
       za = zb;
