@@ -9,6 +9,10 @@
 // is integrated exactly (HvrExactIntegral.h) and composited front to back. The cost is per
 // segment and per breakpoint crossed, not per sample: the same at any samples per ray.
 //
+// Segments with zero attenuation all along are dropped as they are rasterized (RasterizeBin,
+// HvrSampler.cxx; IntegrateRay skips any that remain): a ray's partial ends before such a
+// stretch and another opens after it.
+//
 // Partials are as in sampled mode, with continuous depth intervals; segments that meet
 // (within float rounding of their depths) continue one partial. A segment split anywhere (by
 // a tile, a rank, a depth chunk) integrates to the same value: the closed form composites

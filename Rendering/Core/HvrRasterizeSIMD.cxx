@@ -391,6 +391,52 @@ struct ExactCell
   double ZBegin, ZEnd;
 };
 
+// The scalar at the entry depth zIn and its change per unit of view depth, as
+// RasterizeCellExactReference computes them.
+template<class D, class V>
+HWY_INLINE void
+ExactScalar(D d, const TetSetup& t, bool ortho, double b, V a, V zIn, V& s0, V& slope)
+{
+  const auto zero = hn::Zero(d);
+  if (t.Constant)
+  {
+    s0 = hn::Set(d, static_cast<double>(t.Value));
+    slope = zero;
+  }
+  else if (ortho)
+  {
+    s0 = hn::Add(
+      hn::Add(hn::Add(hn::Set(d, t.SC), hn::Mul(hn::Set(d, t.G[0]), a)), hn::Set(d, t.G[1] * b)),
+      hn::Mul(hn::Set(d, t.G[2]), zIn));
+    slope = hn::Set(d, t.G[2]);
+  }
+  else
+  {
+    slope =
+      hn::Add(hn::Add(hn::Mul(hn::Set(d, t.G[0]), a), hn::Set(d, t.G[1] * b)), hn::Set(d, t.G[2]));
+    s0 = hn::Add(hn::Set(d, t.SC), hn::Mul(slope, zIn));
+  }
+}
+
+// The pieces of the lanes `m`, from the stored vectors (KpLo: the slab, PLo, PHi: the depths).
+HWY_INLINE void EmitExact(uint64_t m,
+  int pixel0,
+  const LaneStore& s,
+  std::vector<ExactSegment>& out)
+{
+  for (; m; m &= m - 1)
+  {
+    const int l = __builtin_ctzll(m);
+    ExactSegment& e = out.emplace_back();
+    e.Pixel = static_cast<uint32_t>(pixel0 + l);
+    e.First = static_cast<int32_t>(s.KpLo[l]);
+    e.ZIn = static_cast<float>(s.PLo[l]);
+    e.ZOut = static_cast<float>(s.PHi[l]);
+    e.Value = static_cast<float>(s.S0[l]);
+    e.Slope = static_cast<float>(s.Slope[l]);
+  }
+}
+
 // The exact pieces of one vector of pixels (as RasterizeCellExactReference, operation for
 // operation: std::min(x, v) is v < x ? v : x, std::max(x, v) is x < v ? v : x). rowB: Cb b
 // of each face.
@@ -470,24 +516,7 @@ HWY_INLINE void RasterizeExactLanes(D d,
     return;
   }
   hn::Vec<D> s0, slope;
-  if (t.Constant)
-  {
-    s0 = hn::Set(d, static_cast<double>(t.Value));
-    slope = zero;
-  }
-  else if (c.Ortho)
-  {
-    s0 = hn::Add(
-      hn::Add(hn::Add(hn::Set(d, t.SC), hn::Mul(hn::Set(d, t.G[0]), a)), hn::Set(d, t.G[1] * b)),
-      hn::Mul(hn::Set(d, t.G[2]), zIn));
-    slope = hn::Set(d, t.G[2]);
-  }
-  else
-  {
-    slope =
-      hn::Add(hn::Add(hn::Mul(hn::Set(d, t.G[0]), a), hn::Set(d, t.G[1] * b)), hn::Set(d, t.G[2]));
-    s0 = hn::Add(hn::Set(d, t.SC), hn::Mul(slope, zIn));
-  }
+  ExactScalar(d, t, c.Ortho, b, a, zIn, s0, slope);
   // The sample slab of the entry, clamped to the frame's.
   const auto k = hn::Floor(hn::Div(hn::Sub(zIn, zBegin), hn::Set(d, ds.Step)));
   hn::Store(hn::Min(hn::Max(k, zero), hn::Set(d, static_cast<double>(ds.Count - 1))), d, s.KpLo);
@@ -495,17 +524,7 @@ HWY_INLINE void RasterizeExactLanes(D d,
   hn::Store(zOut, d, s.PHi);
   hn::Store(s0, d, s.S0);
   hn::Store(slope, d, s.Slope);
-  for (uint64_t r = m; r; r &= r - 1)
-  {
-    const int l = __builtin_ctzll(r);
-    ExactSegment& e = out.emplace_back();
-    e.Pixel = static_cast<uint32_t>(pixel0 + l);
-    e.First = static_cast<int32_t>(s.KpLo[l]);
-    e.ZIn = static_cast<float>(s.PLo[l]);
-    e.ZOut = static_cast<float>(s.PHi[l]);
-    e.Value = static_cast<float>(s.S0[l]);
-    e.Slope = static_cast<float>(s.Slope[l]);
-  }
+  EmitExact(m, pixel0, s, out);
 }
 
 void RasterizeCellExactSIMD(const View& view,
