@@ -34,14 +34,17 @@ int64_t IntegrateRay(const TransferFunction& tf,
   std::vector<Partial>& closed)
 {
   int64_t pieces = 0;
+  double front = -1, stopT = 0; // stopT changes only when a partial closes (a division)
   for (int32_t i = 0; i < n && !ray.Done; ++i)
   {
     const ExactSegment& s = segs[i];
     ContinueOrOpen(ray, s.ZIn, closed);
     // The ray's opacity reaches `stop` when the open partial's transmittance falls to stopT.
-    const double front = ray.Front;
-    const double stopT =
-      stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
+    if (ray.Front != front)
+    {
+      front = ray.Front;
+      stopT = stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
+    }
     // The open partial's transmittance from the float that holds it better: 1 - A while
     // T >= 1/2 (1 - T is exact there, and A keeps a small opacity that float(T) rounds to 1),
     // else OpenT (where 1 - A would lose T's low bits).
@@ -52,6 +55,11 @@ int64_t IntegrateRay(const TransferFunction& tf,
     const double sEnd = s0 + ds * (z1 - z0);
     int k = tf.ModelInterval(s0);
     const int kEnd = tf.ModelInterval(sEnd);
+    if (T > stopT && tf.ModelTransparent(std::min(k, kEnd), std::max(k, kEnd)))
+    {
+      ray.ZLast = s.ZOut; // nothing to integrate (measured: half of the segments at zoom-out)
+      continue;
+    }
     const int step = kEnd >= k ? 1 : -1;
     double za = z0, sa = s0;
     double va[4];
@@ -71,11 +79,12 @@ int64_t IntegrateRay(const TransferFunction& tf,
       const double a = va[3] * length, b = vb[3] * length;
       if (a > 0 || b > 0)
       {
-        const PieceIntegral p = IntegratePiece(a, b, va, vb);
-        R += T * p.Color[0];
-        G += T * p.Color[1];
-        B += T * p.Color[2];
-        T *= p.Transmittance;
+        // IntegratePiece, with the colours kept in registers (not passed through memory).
+        const PieceWeights w = ComputePieceWeights(a, b);
+        R += T * (w.Opacity * va[0] + w.Back * (vb[0] - va[0]));
+        G += T * (w.Opacity * va[1] + w.Back * (vb[1] - va[1]));
+        B += T * (w.Opacity * va[2] + w.Back * (vb[2] - va[2]));
+        T *= w.Transmittance;
         ++pieces;
       }
       za = zb;

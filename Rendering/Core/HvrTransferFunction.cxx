@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hvr
 {
@@ -83,6 +84,7 @@ bool TransferFunction::Set(double lo,
   {
     this->NextVisible[i] = this->Tau[i] > 0 ? static_cast<int>(i) : this->NextVisible[i + 1];
   }
+  this->SetModelTables();
   return true;
 }
 
@@ -102,21 +104,22 @@ bool TransferFunction::AnyVisibleCoordinates(float x0, float x1) const
   {
     return false;
   }
-  if (this->OwnModel)
-  {
-    // The model's intervals the scalars [s0, s1] touch, one more on each side for the
-    // rounding of the coordinates: any of their breakpoints visible.
-    const int last = static_cast<int>(this->ModelX.size()) - 1;
-    const double s0 = this->Lo + x0 / this->ScaleF, s1 = this->Lo + x1 / this->ScaleF;
-    const int i0 = std::max(0, this->ModelInterval(s0) - 1);
-    const int i1 = std::min(last, this->ModelInterval(s1) + 2);
-    return this->ModelNextVisible[i0] <= i1;
-  }
   // Entries that the interpolation can touch for scalars in [smin, smax], one more on each
   // side for the rounding of the interpolated scalar.
   const int i0 = std::max(0, static_cast<int>(std::floor(x0)) - 1);
   const int i1 = std::min(this->Last, static_cast<int>(std::ceil(x1)) + 1);
-  return this->NextVisible[i0] <= i1;
+  const bool table = this->NextVisible[i0] <= i1;
+  if (!this->OwnModel || table)
+  {
+    return table;
+  }
+  // Own model: visible if the table is (sampled mode samples the table) or the model is
+  // (exact mode integrates it) within one table spacing of [x0, x1], far more than the
+  // rounding of the coordinates. (It was one model interval more on each side, which culled
+  // nothing of a medium preset's transparent tenth: 31M of 57M exact segments at Enzo 1M.)
+  const double s0 = this->Lo + (x0 - 1) / this->ScaleF, s1 = this->Lo + (x1 + 1) / this->ScaleF;
+  const int k0 = this->ModelInterval(s0), k1 = this->ModelInterval(s1);
+  return this->ModelNextVisible[k0] <= k1 + 1;
 }
 
 bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<double>& rgba)
@@ -144,40 +147,45 @@ bool TransferFunction::SetModel(const std::vector<double>& x, const std::vector<
       this->ModelV[4 * i + c] = c < 3 ? clamped : clamped / this->UnitDistance;
     }
   }
+  this->SetModelTables();
+  this->OwnModel = true;
+  return true;
+}
+
+// The look-up tables of the model: the bins of BinnedModelInterval (about four per interval,
+// each the interval of its lower edge), the next visible breakpoint and the count of
+// transparent intervals.
+void TransferFunction::SetModelTables()
+{
+  const std::vector<double>& x = this->ModelX;
+  const size_t m = x.size();
+  const int bins = static_cast<int>(std::min<size_t>(std::max<size_t>(4 * m, 64), 4096));
+  const double width = (x.back() - x.front()) / bins;
+  this->ModelBinScale = 1.0 / width;
+  this->ModelBins.resize(bins);
+  for (int j = 0; j < bins; ++j)
+  {
+    const auto it = std::upper_bound(x.begin(), x.end(), x.front() + j * width);
+    this->ModelBins[j] =
+      std::min(std::max(static_cast<int>(it - x.begin()) - 1, 0), static_cast<int>(m) - 2);
+  }
   this->ModelNextVisible.assign(m + 1, static_cast<int>(m));
   for (size_t i = m; i-- > 0;)
   {
     this->ModelNextVisible[i] =
       this->ModelV[4 * i + 3] > 0 ? static_cast<int>(i) : this->ModelNextVisible[i + 1];
   }
-  this->OwnModel = true;
-  return true;
-}
-
-int TransferFunction::ModelInterval(double s) const
-{
-  const int m = static_cast<int>(this->ModelX.size());
-  if (!this->OwnModel)
+  this->ModelInvWidth.resize(m - 1);
+  for (size_t i = 0; i + 1 < m; ++i)
   {
-    // Equidistant breakpoints.
-    const double x = (s - this->Lo) / (this->Hi - this->Lo) * (m - 1);
-    const int i = x > 0 ? (x < m - 1 ? static_cast<int>(x) : m - 2) : 0;
-    return i;
+    // Finite even for a subnormal width: 0 times it is 0, as 0 divided by the width.
+    this->ModelInvWidth[i] = std::min(1.0 / (x[i + 1] - x[i]), std::numeric_limits<double>::max());
   }
-  const auto it = std::upper_bound(this->ModelX.begin(), this->ModelX.end(), s);
-  const int i = static_cast<int>(it - this->ModelX.begin()) - 1;
-  return std::min(std::max(i, 0), m - 2);
-}
-
-void TransferFunction::ModelValue(int i, double s, double out[4]) const
-{
-  const double x0 = this->ModelX[i], x1 = this->ModelX[i + 1];
-  const double sc = std::min(std::max(s, this->ModelX.front()), this->ModelX.back());
-  const double f = std::min(std::max((sc - x0) / (x1 - x0), 0.0), 1.0);
-  const double* v0 = &this->ModelV[4 * i];
-  for (int c = 0; c < 4; ++c)
+  this->ModelTransparentBefore.assign(m, 0);
+  for (size_t i = 0; i + 1 < m; ++i)
   {
-    out[c] = v0[c] + f * (v0[4 + c] - v0[c]);
+    this->ModelTransparentBefore[i + 1] = this->ModelTransparentBefore[i] +
+      (this->ModelTransparent(static_cast<int>(i), static_cast<int>(i)) ? 1 : 0);
   }
 }
 } // namespace hvr

@@ -8,6 +8,7 @@
 #ifndef HvrTransferFunction_h
 #define HvrTransferFunction_h
 
+#include <algorithm>
 #include <vector>
 
 namespace hvr
@@ -80,17 +81,48 @@ public:
   /// constant beyond the ends. Set() makes the table's entries the breakpoints (so the exact
   /// mode integrates the function the sampled mode samples); SetModel() gives the transfer
   /// function's own nodes instead (when it is piecewise linear in RGB), and then the culling
-  /// (AnyVisible) follows the model.
+  /// (AnyVisible) keeps what the table or the model (within one table spacing) sees.
   ///@{
   /// x: m >= 2 increasing scalars; values: 4 m (r, g, b in [0, 1], opacity >= 0 per unit
   /// distance is given as the opacity a; tau = a / unitDistance as in Set()).
   bool SetModel(const std::vector<double>& x, const std::vector<double>& rgba);
   bool HasOwnModel() const { return this->OwnModel; }
-  /// Interval i (0 .. m-2) with X_i <= s < X_i+1, clamped to the ends.
-  int ModelInterval(double s) const;
+  /// Interval i (0 .. m-2) with X_i <= s < X_i+1, clamped to the ends (inline: the exact
+  /// kernel asks twice per segment).
+  int ModelInterval(double s) const
+  {
+    if (this->OwnModel)
+    {
+      return this->BinnedModelInterval(s);
+    }
+    // Equidistant breakpoints.
+    const int m = static_cast<int>(this->ModelX.size());
+    const double x = (s - this->Lo) / (this->Hi - this->Lo) * (m - 1);
+    return x > 0 ? (x < m - 1 ? static_cast<int>(x) : m - 2) : 0;
+  }
   double ModelBreakpoint(int i) const { return this->ModelX[i]; }
   /// (r, g, b, tau) at s by the linear function of interval i (s clamped to [X_0, X_m-1]).
-  void ModelValue(int interval, double s, double out[4]) const;
+  void ModelValue(int i, double s, double out[4]) const
+  {
+    const double x0 = this->ModelX[i];
+    const double sc = std::min(std::max(s, this->ModelX.front()), this->ModelX.back());
+    const double f = std::min(std::max((sc - x0) * this->ModelInvWidth[i], 0.0), 1.0);
+    const double* v0 = &this->ModelV[4 * i];
+    for (int c = 0; c < 4; ++c)
+    {
+      out[c] = v0[c] + f * (v0[4 + c] - v0[c]);
+    }
+  }
+  /// True if tau is zero over the intervals i0 .. i1 (i0 <= i1): at all their breakpoints.
+  bool ModelTransparent(int i0, int i1) const { return this->ModelNextVisible[i0] > i1 + 1; }
+  /// True if one of the intervals i0 .. i1 (clamped to 0 .. m-2) is transparent.
+  bool ModelAnyTransparent(int i0, int i1) const
+  {
+    const int last = static_cast<int>(this->ModelX.size()) - 2;
+    i0 = std::max(i0, 0);
+    i1 = std::min(i1, last);
+    return i0 <= i1 && this->ModelTransparentBefore[i1 + 1] > this->ModelTransparentBefore[i0];
+  }
   ///@}
 
   /// True if every scalar maps to zero opacity.
@@ -100,6 +132,32 @@ public:
   }
 
 private:
+  // The own model's interval by uniform bins over [X_0, X_m-1] (SetModel): the bin's interval,
+  // then corrected by a step each way until X_i <= s < X_i+1 (so the answer is the binary
+  // search's whatever the rounding of the bin index; the search took 5% of an exact frame,
+  // Enzo 200K, 512x512).
+  int BinnedModelInterval(double s) const
+  {
+    const int m = static_cast<int>(this->ModelX.size());
+    if (s != s)
+    {
+      return m - 2; // NaN, as std::upper_bound: nothing compares
+    }
+    const double* x = this->ModelX.data();
+    const double u = (s - x[0]) * this->ModelBinScale;
+    const int bins = static_cast<int>(this->ModelBins.size());
+    int i = this->ModelBins[u > 0 ? (u < bins ? static_cast<int>(u) : bins - 1) : 0];
+    while (i > 0 && x[i] > s)
+    {
+      --i;
+    }
+    while (i < m - 2 && x[i + 1] <= s)
+    {
+      ++i;
+    }
+    return i;
+  }
+  void SetModelTables();
   double Lo = 0, Hi = 1;
   float LoF = 0, ScaleF = 1, LastF = 1;
   int Last = 1;
@@ -108,8 +166,12 @@ private:
   std::vector<float> Pairs[4];
   double UnitDistance = 1;
   bool OwnModel = false;
-  std::vector<double> ModelX, ModelV; // breakpoints, and (r, g, b, tau) at each
-  std::vector<int> ModelNextVisible;  // smallest j >= i with tau_j > 0, or m
+  std::vector<double> ModelX, ModelV;      // breakpoints, and (r, g, b, tau) at each
+  std::vector<int> ModelNextVisible;       // smallest j >= i with tau_j > 0, or m
+  std::vector<int> ModelBins;              // own model: the interval at each bin's lower edge
+  std::vector<double> ModelInvWidth;       // 1 / (X_i+1 - X_i): ModelValue multiplies
+  std::vector<int> ModelTransparentBefore; // transparent intervals below i (m entries)
+  double ModelBinScale = 1;                // bins per unit scalar
   std::vector<float> Tau;
   std::vector<int> NextVisible; // smallest j >= i with Tau[j] > 0, or n
 };
