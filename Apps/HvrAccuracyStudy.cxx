@@ -19,7 +19,8 @@ namespace
 struct Frame
 {
   std::vector<float> RGBA;
-  double Seconds = 0;
+  double Seconds = 0;      ///< the fastest frame
+  double FirstSeconds = 0; ///< the first frame (automatic samples: with the pilots)
   nlohmann::ordered_json Stats;
 };
 
@@ -35,6 +36,7 @@ Frame RenderConfiguration(vtkRenderWindow* window,
   {
     window->Render();
     const double s = mapper->GetLastFrameSeconds();
+    f.FirstSeconds = i == 0 ? s : f.FirstSeconds;
     f.Seconds = f.Seconds < 0 ? s : std::min(f.Seconds, s);
   }
   vtkNew<vtkFloatArray> rgba;
@@ -129,6 +131,7 @@ nlohmann::ordered_json RunAccuracyStudy(vtkRenderWindow* window,
     const nlohmann::ordered_json autoInfo = f.Stats.value("samples_auto", nlohmann::ordered_json());
     row["bound"] = autoInfo.is_object() ? autoInfo.value("bound", "") : "";
     row["seconds"] = f.Seconds;
+    row["first_seconds"] = f.FirstSeconds;
     Compare(exact.RGBA, f.RGBA, targetError, row);
     rows.push_back(row);
   }

@@ -26,7 +26,10 @@ bool ParseStudyConfigurations(const std::string& list,
 
 /// Collective (every rank renders every configuration); the rows are meaningful on the rank
 /// that collects the image (rank 0): one object per configuration {configuration,
-/// samples_per_ray, bound, seconds, rmse, max_error, within_target} (errors in [0, 1]).
+/// samples_per_ray, bound, seconds (the fastest frame), first_seconds (the first: with
+/// automatic samples, the one that ran the pilots), rmse, max_error, within_target} (errors
+/// in [0, 1]). Before the configurations, the mapper renders the exact yardstick, so the
+/// first "auto" frame is a new frame (the pilots run).
 /// Leaves the mapper as it found it.
 nlohmann::ordered_json RunAccuracyStudy(vtkRenderWindow* window,
   vtkHybridUnstructuredVolumeMapper* mapper,

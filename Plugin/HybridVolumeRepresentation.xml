@@ -138,6 +138,28 @@
           Samples along a ray crossing the whole visible depth of the mesh (still renders).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="HybridAutomaticSamples" command="SetAutomaticSamples"
+                         label="Automatic Samples Per Ray" default_values="0"
+                         number_of_elements="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Still renders choose their samples per ray from the scene: three small pilot renders
+          (exact, 64 and 256 samples, on one image block in 16) measure the error and its order,
+          and the frame takes the fewest samples that meet Target Error (the choice is reused
+          while the view, the data and the colour map stay the same). Samples Per Ray is then
+          ignored; the statistics say which number was chosen. Off by default (the pilots cost
+          a first frame up to several times a fixed-samples frame: docs/AUTO-SAMPLES.md).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="HybridTargetError" command="SetTargetError"
+                            label="Target Error (1/255)" default_values="0.5"
+                            number_of_elements="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.01" max="64" />
+        <Documentation>
+          The largest colour or opacity error, in 8-bit steps, that Automatic Samples Per Ray
+          allows in almost every pixel (97% of the pilot pixels), against the exact integration.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HybridInteractiveSamplesPerRay"
                          command="SetInteractiveSamplesPerRay"
                          label="Interactive Samples Per Ray" default_values="128"
@@ -256,6 +278,8 @@
                     <PropertyGroup label="Hybrid Volume">
             <Property name="HybridIntegration" />
             <Property name="HybridSamplesPerRay" />
+            <Property name="HybridAutomaticSamples" />
+            <Property name="HybridTargetError" />
             <Property name="HybridInteractiveSamplesPerRay" />
             <Property name="HybridInteractiveImageReduction" />
             <Property name="HybridMaximumImageReduction" />

@@ -104,7 +104,7 @@ add_test(NAME HybridVolume.CLI.AccuracyStudy
   COMMAND hybrid-render --dataset enzo --cells 5000 --size 48x40 --threads 2 --samples auto
     --accuracy-study exact,auto,32)
 set_tests_properties(HybridVolume.CLI.AccuracyStudy PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "exact +[0-9]+ +exact integration +[0-9.]+ +0.000 +0.000 +100.00%.*auto +[0-9]+ +(transfer function|opacity|jumps|minimum)")
+  PASS_REGULAR_EXPRESSION "exact +[0-9]+ +exact integration +[0-9.]+ +0.000 +0.000 +100.00%.*auto +[0-9]+ +(target error|minimum|maximum)")
 add_test(NAME HybridVolume.CLI.Render
   COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DOUT=${_hvr_out}
     -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}

@@ -9,7 +9,9 @@ For every scene (each mesh x camera x transfer function) it runs
 reads the rows: each configuration's fastest frame time and its error against the exact
 integration, in float. A scene passes when auto meets the target error (0.5/255 by default)
 in at least 95% of the covered pixels and costs at most 1.5x the smallest fixed S of the sweep
-that meets it. Prints one line per scene and a summary; writes every row to --out.
+that meets it (frames that repeat a view reuse the automatic choice: "repeat" is the cost of
+such a frame, "first" of the frame that ran the pilots; the verdict is on "repeat").
+Prints one line per scene and a summary; writes every row to --out.
 """
 import argparse
 import json
@@ -45,7 +47,8 @@ def verdict(rows, quota):
     smallest = fixed[0] if fixed else None
     ok_error = auto["within_target"] >= quota
     ratio = auto["seconds"] / smallest["seconds"] if smallest else float("nan")
-    return auto, smallest, ok_error, ratio
+    first = auto["first_seconds"] / smallest["seconds"] if smallest else float("nan")
+    return auto, smallest, ok_error, ratio, first
 
 
 def main():
@@ -67,22 +70,23 @@ def main():
     if args.large_cells:
         meshes.append(("large-cells", ["--input", args.large_cells, "--array", "field"]))
     results, failures = [], 0
-    print("%-12s %-9s %-10s | %5s %-17s %7s | %8s %7s | %6s %s" % (
-        "mesh", "camera", "tf", "auto", "bound", "within", "smallest", "within", "cost", "verdict"))
+    print("%-12s %-9s %-10s | %5s %-12s %7s | %8s %7s | %6s %6s %s" % (
+        "mesh", "camera", "tf", "auto", "bound", "within", "smallest", "within", "repeat", "first",
+        "verdict"))
     for name, data in meshes:
         for camera in args.cameras.split(","):
             for tf in args.tfs.split(","):
                 rows = run_scene(args, data, camera, tf)
-                auto, smallest, ok_error, ratio = verdict(rows, args.quota)
+                auto, smallest, ok_error, ratio, first = verdict(rows, args.quota)
                 ok = ok_error and smallest is not None and ratio <= args.cost
                 failures += 0 if ok else 1
-                print("%-12s %-9s %-10s | %5d %-17s %6.2f%% | %8s %6.2f%% | %6.2f %s" % (
+                print("%-12s %-9s %-10s | %5d %-12s %6.2f%% | %8s %6.2f%% | %6.2f %6.2f %s" % (
                     name, camera, tf, auto["samples_per_ray"], auto["bound"], 100 * auto["within_target"],
                     smallest["samples_per_ray"] if smallest else "-",
-                    100 * smallest["within_target"] if smallest else 0, ratio, "ok" if ok else "FAIL"),
-                    flush=True)
+                    100 * smallest["within_target"] if smallest else 0, ratio, first,
+                    "ok" if ok else ("FAIL error" if not ok_error else "FAIL cost")), flush=True)
                 results.append({"mesh": name, "camera": camera, "tf": tf, "rows": rows, "ok": ok,
-                                "cost_ratio": ratio})
+                                "cost_ratio": ratio, "first_frame_cost_ratio": first})
     json.dump({"size": args.size, "target": args.target, "quota": args.quota, "scenes": results},
               open(args.out, "w"), indent=1)
     print("%d of %d scenes pass" % (len(results) - failures, len(results)))

@@ -247,7 +247,9 @@ void vtkHybridVolumeRepresentation::UpdateMapperParameters()
   this->Property->SetScalarOpacityUnitDistance(
     this->Opacity > 0 ? this->UnitDistance / this->Opacity : VTK_DOUBLE_MAX);
   this->WarnAboutIgnoredSettings();
-  mapper->SetSamplesPerRay(this->StillSamplesPerRay);
+  mapper->SetSamplesPerRay(this->AutomaticSamples
+      ? vtkHybridUnstructuredVolumeMapper::AUTOMATIC_SAMPLES
+      : this->StillSamplesPerRay);
   mapper->SetThreshold(this->AutomaticThreshold ? -1.0 : this->CellSizeThreshold);
   // vtkPVLODVolume skips a mapper whose input lacks the scalars, which on a rank whose piece
   // is empty (or lacks the array) would leave the other ranks waiting in the collective
@@ -395,6 +397,16 @@ int vtkHybridVolumeRepresentation::GetSamplesPerRay()
   return this->StillSamplesPerRay;
 }
 
+void vtkHybridVolumeRepresentation::SetTargetError(double inSteps)
+{
+  this->Mapper->SetTargetError(inSteps / 255.0);
+}
+
+double vtkHybridVolumeRepresentation::GetTargetError()
+{
+  return 255.0 * this->Mapper->GetTargetError();
+}
+
 void vtkHybridVolumeRepresentation::SetInteractiveSamplesPerRay(int samples)
 {
   this->Mapper->SetInteractiveSamplesPerRay(samples);
@@ -505,6 +517,7 @@ void vtkHybridVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SamplesPerRay: " << this->StillSamplesPerRay << "\n";
+  os << indent << "AutomaticSamples: " << this->AutomaticSamples << "\n";
   os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
   os << indent << "CellSizeThreshold: " << this->CellSizeThreshold << "\n";
   os << indent << "Opacity: " << this->Opacity << "\n";

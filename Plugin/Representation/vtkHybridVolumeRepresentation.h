@@ -74,6 +74,12 @@ public:
   int GetIntegrationMode();
   void SetSamplesPerRay(int samples);
   int GetSamplesPerRay();
+  /** Still renders choose their samples per ray from the scene (the mapper's SamplesPerRay 0)
+   * for TargetError, given here in 1/255 (default 0.5). */
+  vtkSetMacro(AutomaticSamples, bool);
+  vtkGetMacro(AutomaticSamples, bool);
+  void SetTargetError(double inSteps);
+  double GetTargetError();
   void SetNumberOfThreads(int threads);
   int GetNumberOfThreads();
   void SetEarlyRayTerminationOpacity(double opacity);
@@ -190,6 +196,7 @@ protected:
   vtkNew<vtkUnstructuredGrid> EmptyGrid;
   std::string EmptyGridArray = "-";
   int StillSamplesPerRay = 512;
+  bool AutomaticSamples = false;
   bool AutomaticThreshold = true;
   double CellSizeThreshold = 1000;
   bool WarnedNoArray = false;

@@ -12,6 +12,8 @@
 // along the view, the transfer function's steepest changes over the scalar change between
 // samples, the opacity, the mesh's boundary. The pilots are ordinary frames (every rank takes
 // part; the root measures and the choice is reduced, so every rank samples the same depths).
+// A frame that repeats the last one's view, transfer function, data and options (on every
+// rank) reuses its choice without pilots.
 // Measured against the exact integration over a set of scenes: docs/AUTO-SAMPLES.md.
 #ifndef HvrAutoSamples_h
 #define HvrAutoSamples_h
@@ -43,6 +45,7 @@ struct SampleChoice
   double Order = 0;          ///< p of the fit
   double PilotErrors[2] = { 0, 0 };
   double PilotShare = 0; ///< share of the image's blocks the pilots rendered
+  bool Reused = false;   ///< the last frame's choice: the same view, data and options
 };
 
 /// The pilot blocks of an nx x ny grid of image blocks (row-major, 1: pilot): one in

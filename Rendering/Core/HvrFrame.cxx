@@ -293,6 +293,61 @@ bool Frame::RenderPilots(double zmin,
   return ok;
 }
 
+std::vector<double> Frame::PilotFingerprint(double zmin, double zmax) const
+{
+  // What the pilots measured: the view (its rays at the image's corners, the depth limits and
+  // where it puts three points), the transfer function's entries, the mesh's arrays, the
+  // visible cells and their depth range, and the options that change the error.
+  const View& v = *this->V;
+  const TetMesh& m = *this->Mesh;
+  const TransferFunction& tf = *this->TF;
+  const FrameOptions& o = this->Options;
+  auto address = [](const void* p) { return static_cast<double>(reinterpret_cast<uintptr_t>(p)); };
+  std::vector<double> k = { static_cast<double>(this->W),
+    static_cast<double>(this->H),
+    v.Parallel() ? 1.0 : 0.0,
+    v.RayA(0),
+    v.RayA(this->W - 1),
+    v.RayB(0),
+    v.RayB(this->H - 1),
+    v.NearDepth(),
+    v.FarDepth(),
+    zmin,
+    zmax,
+    static_cast<double>(this->Cells.Visible().size()),
+    static_cast<double>(m.NumberOfTets),
+    static_cast<double>(m.NumberOfPoints),
+    address(m.Points),
+    address(m.PointsF),
+    address(m.Tets),
+    address(m.Tets32),
+    address(m.Scalars),
+    o.AutoSamples.TargetError,
+    o.AutoSamples.Margin,
+    o.AutoSamples.Quantile,
+    static_cast<double>(o.AutoSamples.MinSamples),
+    static_cast<double>(o.AutoSamples.MaxSamples),
+    static_cast<double>(o.Sampling.TileSize),
+    tf.RangeMin(),
+    tf.RangeMax(),
+    static_cast<double>(tf.Size()) };
+  const double corners[3][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 1 } };
+  for (const double* w : corners)
+  {
+    double p[3];
+    v.ToView(w, p);
+    k.insert(k.end(), p, p + 3);
+  }
+  double sum = 0;
+  const float* e = tf.EntryData();
+  for (int i = 0; i < 4 * tf.Size(); ++i)
+  {
+    sum += (1.0 + 1e-3 * i) * e[i];
+  }
+  k.push_back(sum);
+  return k;
+}
+
 int Frame::ChooseSamplesPerRay(double zmin, double zmax)
 {
   // Collective: every rank gets here (the ranks agreed on SamplesPerRay <= 0).
@@ -305,6 +360,17 @@ int Frame::ChooseSamplesPerRay(double zmin, double zmax)
     a.Samples.Bound = "exact integration";
     return a.Samples.Samples;
   }
+  // The same frame as the last one on every rank: its choice again.
+  std::vector<double> key = this->PilotFingerprint(zmin, zmax);
+  double same = key == this->PilotKey ? 1.0 : 0.0;
+  this->Reduce(&same, 1, ReduceOp::Min);
+  if (same == 1.0)
+  {
+    a.Samples = this->PilotChoice;
+    a.Samples.Reused = true;
+    return a.Samples.Samples;
+  }
+  this->PilotKey.clear();
   // Three pilots on a lattice of blocks; rank 0 measures and chooses.
   const AutoSamplesOptions& ao = this->Options.AutoSamples;
   const TileGrid grid = MakeTileGrid(this->W, this->H, TileEdge(this->Options.Sampling.TileSize));
@@ -348,6 +414,8 @@ int Frame::ChooseSamplesPerRay(double zmin, double zmax)
     pilot += b ? 1 : 0;
   }
   a.Samples.PilotShare = blocks.empty() ? 0.0 : static_cast<double>(pilot) / blocks.size();
+  this->PilotKey.swap(key);
+  this->PilotChoice = a.Samples;
   return a.Samples.Samples;
 }
 

@@ -154,6 +154,7 @@ private:
   std::function<bool(double)> SamplingProgress(double from, double to);
   void AgreeToStop();
   int ChooseSamplesPerRay(double zmin, double zmax);
+  std::vector<double> PilotFingerprint(double zmin, double zmax) const;
   bool RenderPilots(double zmin,
     double zmax,
     const std::vector<uint8_t>& blocks,
@@ -194,6 +195,8 @@ private:
   std::vector<Bytes> Outbox, Inbox;
   std::unique_ptr<Frame> Pilot; // the pilot frames of automatic samples per ray (parallel)
   PartialImage PilotPartials;   // and their partials (one rank)
+  std::vector<double> PilotKey; // what the last choice was made for (PilotFingerprint)
+  SampleChoice PilotChoice;
 };
 
 /// One process: a Frame on a one-rank communicator.

@@ -149,7 +149,8 @@ nlohmann::ordered_json StatisticsJSON(const FrameStatistics& st)
       { "estimated_error", c.EstimatedError },
       { "order", c.Order },
       { "pilot_errors", { c.PilotErrors[0], c.PilotErrors[1] } },
-      { "pilot_share", c.PilotShare } };
+      { "pilot_share", c.PilotShare },
+      { "reused", c.Reused } };
   }
   j["depth_range"] = { st.Depth.Begin, st.Depth.Begin + st.Depth.Step * st.Depth.Count };
   j["mode"] = ModeName(st.Mode);

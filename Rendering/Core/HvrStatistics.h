@@ -86,11 +86,11 @@ struct FrameStatistics
 /// peak_sample_bytes, overlapping_partials, integration ("sampled" or "exact"),
 /// image [W, H],
 /// samples_per_ray, samples_auto (null for a fixed S, else {target_error, bound,
-/// estimated_error, order, pilot_errors, pilot_share}), depth_range, mode, ranks, load_imbalance,
-/// bytes_sent, threshold (null: none), per_rank [{rank, phases {steps..., total}, busy_seconds,
-/// cells {total, small, large, culled}, samples, segments, partials_made, partials_sent,
-/// partials_received, large_cells_sent, large_cells_received, bytes_sent, bytes_received,
-/// owned_pixels}].
+/// estimated_error, order, pilot_errors, pilot_share, reused}), depth_range, mode, ranks,
+/// load_imbalance, bytes_sent, threshold (null: none), per_rank [{rank, phases {steps..., total},
+/// busy_seconds, cells {total, small, large, culled}, samples, segments, partials_made,
+/// partials_sent, partials_received, large_cells_sent, large_cells_received, bytes_sent,
+/// bytes_received, owned_pixels}].
 nlohmann::ordered_json StatisticsJSON(const FrameStatistics& stats);
 
 /// Per-rank text table (one column per rank) of the steps and counters, the load imbalance

@@ -169,3 +169,29 @@ TEST(AutoSamples, InExactModeChooseNothing)
   const Rendered a = Render(BandTF(0.8, 0.1), hvr::Integration::Exact, 0);
   EXPECT_EQ(a.Result.Stats.Samples.Bound, "exact integration");
 }
+
+TEST(AutoSamples, AreReusedWhileTheFrameRepeats)
+{
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const hvrtest::OwnedMesh mesh = hvrtest::HexBlock(5, lo, hi, Field, true, 7);
+  const hvr::TransferFunction smooth = BandTF(0.8, 0.3), steep = BandTF(0.8, 0.05);
+  hvr::FrameOptions o;
+  o.Sampling.SamplesPerRay = 0;
+  o.Sampling.TileSize = 16;
+  hvr::SelfCommunicator self;
+  hvr::Frame frame;
+  const hvr::View view = TestView();
+  hvr::FrameResult first, again, other;
+  ASSERT_TRUE(frame.Render(mesh.View(), view, smooth, o, self, hvr::ThreadFor(2), first));
+  ASSERT_TRUE(frame.Render(mesh.View(), view, smooth, o, self, hvr::ThreadFor(2), again));
+  EXPECT_FALSE(first.Stats.Samples.Reused);
+  EXPECT_TRUE(again.Stats.Samples.Reused);
+  EXPECT_EQ(again.Stats.Depth.Count, first.Stats.Depth.Count);
+  EXPECT_EQ(again.RGBA, first.RGBA);
+  // Another transfer function, or another target: measured again.
+  ASSERT_TRUE(frame.Render(mesh.View(), view, steep, o, self, hvr::ThreadFor(2), other));
+  EXPECT_FALSE(other.Stats.Samples.Reused);
+  o.AutoSamples.TargetError *= 4;
+  ASSERT_TRUE(frame.Render(mesh.View(), view, steep, o, self, hvr::ThreadFor(2), other));
+  EXPECT_FALSE(other.Stats.Samples.Reused);
+}

@@ -117,6 +117,21 @@ display.HybridSamplesPerRay = 50
 shot()
 st = R.last_frame_statistics()
 check(st is not None and st["samples_per_ray"] == 50, "HybridSamplesPerRay reaches the renderer")
+display.HybridAutomaticSamples = 1
+shot()
+st = R.last_frame_statistics()
+check(st["samples_auto"] is not None and st["samples_per_ray"] != 50,
+      "HybridAutomaticSamples reaches the renderer (%s samples, %s)" % (
+          st["samples_per_ray"], st["samples_auto"] and st["samples_auto"]["bound"]))
+display.HybridTargetError = 4.0
+shot()
+coarse = R.last_frame_statistics()
+check(abs(coarse["samples_auto"]["target_error"] - 4.0 / 255) < 1e-9
+      and coarse["samples_per_ray"] < st["samples_per_ray"],
+      "HybridTargetError reaches it: fewer samples for 4/255 (%d < %d)" % (
+          coarse["samples_per_ray"], st["samples_per_ray"]))
+display.HybridTargetError = 0.5
+display.HybridAutomaticSamples = 0
 display.HybridSamplesPerRay = 200
 display.HybridMode = "Object order"
 shot()
