@@ -33,7 +33,7 @@ def run_scene(args, data, camera, tf):
         stats = os.path.join(tmp, "s.json")
         cmd = [os.path.join(args.build, "bin", "hybrid-render")] + data + tf_args + [
             "--camera", camera, "--size", "%dx%d" % (args.size, args.size),
-            "--threads", str(args.threads), "--samples", "auto", "--target-error", str(args.target),
+            "--threads", str(args.threads), "--samples", "512", "--target-error", str(args.target),
             "--frames", str(args.frames), "--stats", stats, "--accuracy-study",
             ",".join(["auto"] + [str(s) for s in SWEEP])]
         subprocess.run(["bash", os.path.join(here, "with-display.sh")] + cmd, check=True,

@@ -585,6 +585,7 @@ void Sampler::BinCells(const Job& job)
   const int T = job.T;
   const DepthSampling& depth = *job.Depth;
   const std::vector<uint8_t>* cellMask = job.Options->CellMask;
+  const bool exact = job.Options->Integration == Integration::Exact;
   ParallelGroupBy<uint32_t>(
     *job.For,
     static_cast<int64_t>(this->Cells.size()),
@@ -597,10 +598,27 @@ void Sampler::BinCells(const Job& job)
       {
         return;
       }
-      const int64_t k0 = depth.FirstAtOrAfter(r.ZMin);
-      if (depth.LastAtOrBefore(r.ZMax) < k0)
+      // Sampled: the chunk of the cell's first sample (a cell between two samples has none).
+      // Exact: of the slab its depth range starts in (every cell has pieces to integrate,
+      // however thin).
+      int64_t k0 = 0;
+      if (exact)
       {
-        return;
+        const double end = depth.Begin + depth.Step * depth.Count;
+        if (!(r.ZMax >= depth.Begin && r.ZMin <= end))
+        {
+          return;
+        }
+        const double slab = std::floor((r.ZMin - depth.Begin) / depth.Step);
+        k0 = static_cast<int64_t>(std::min<double>(std::max(slab, 0.0), depth.Count - 1));
+      }
+      else
+      {
+        k0 = depth.FirstAtOrAfter(r.ZMin);
+        if (depth.LastAtOrBefore(r.ZMax) < k0)
+        {
+          return;
+        }
       }
       for (int ty = (r.Y0 - reg.Y0) / T; ty <= (r.Y1 - reg.Y0) / T; ++ty)
       {

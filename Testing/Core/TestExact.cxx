@@ -1012,3 +1012,31 @@ TEST(Exact, SampledModeConvergesToIt)
     }
   }
 }
+
+// Regression: the exact picture does not depend on the samples per ray (they only cut the
+// depth into slabs). A cell between two sample depths used to be left out of the binning.
+TEST(Exact, ThePictureDoesNotDependOnTheSamplesPerRay)
+{
+  const hvrtest::OwnedMesh mesh = TestMesh();
+  const hvr::TransferFunction tf = RendererTF(kNodes, kUnit, true);
+  hvr::View view;
+  ASSERT_TRUE(view.Set(Scenes()[0].Cam, kW, kH));
+  hvr::FrameResult ref;
+  ASSERT_TRUE(hvr::RenderFrame(
+    mesh.View(), view, tf, Options(hvr::Integration::Exact, 512), hvr::ThreadFor(2), ref));
+  for (int s : { 1, 2, 7, 64 })
+  {
+    hvr::FrameResult r;
+    ASSERT_TRUE(hvr::RenderFrame(
+      mesh.View(), view, tf, Options(hvr::Integration::Exact, s), hvr::ThreadFor(2), r));
+    ASSERT_EQ(r.RGBA.size(), ref.RGBA.size());
+    float worst = 0;
+    for (size_t i = 0; i < r.RGBA.size(); ++i)
+    {
+      worst = std::max(worst, std::fabs(r.RGBA[i] - ref.RGBA[i]));
+    }
+    EXPECT_LE(worst, 2e-6f) << s << " samples per ray";
+    EXPECT_EQ(r.Stats.Totals().Sampling.CellsSampled, ref.Stats.Totals().Sampling.CellsSampled)
+      << s;
+  }
+}
