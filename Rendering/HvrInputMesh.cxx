@@ -3,6 +3,7 @@
 #include "vtkCellArray.h"
 #include "vtkCellTypes.h"
 #include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
@@ -188,6 +189,24 @@ std::vector<float> SelectedValues(vtkDataArray* scalars,
 
 // Splits every 3D cell into tetrahedra (appended to tets), counting what it cannot use; with
 // cell scalars, appends each cell's scalar once per tetrahedron it made.
+// Cells a piece holds for its neighbours (vtkGhostType): every other piece draws them too.
+constexpr unsigned char GhostCellFlags =
+  vtkDataSetAttributes::DUPLICATECELL | vtkDataSetAttributes::HIDDENCELL;
+
+/// The input's cell ghost flags (one per cell), or nullptr if it has none that hide a cell.
+const unsigned char* GhostFlags(vtkUnstructuredGridBase* input)
+{
+  vtkUnsignedCharArray* g = input->GetCellGhostArray();
+  if (!g || g->GetNumberOfValues() != input->GetNumberOfCells() || g->GetNumberOfComponents() != 1)
+  {
+    return nullptr;
+  }
+  const unsigned char* v = g->GetPointer(0);
+  const vtkIdType n = g->GetNumberOfValues();
+  return std::any_of(v, v + n, [](unsigned char f) { return (f & GhostCellFlags) != 0; }) ? v
+                                                                                          : nullptr;
+}
+
 void SplitCells(vtkUnstructuredGridBase* input,
   const float* cellScalars,
   hvr::Tetrahedralizer& split,
@@ -201,8 +220,13 @@ void SplitCells(vtkUnstructuredGridBase* input,
   vtkNew<vtkIdList> ids;
   vtkUnstructuredGrid* ug = vtkUnstructuredGrid::SafeDownCast(input);
   int64_t corner[8];
+  const unsigned char* ghost = GhostFlags(input);
   for (vtkIdType c = 0; c < ncells; ++c)
   {
+    if (ghost && (ghost[c] & GhostCellFlags))
+    {
+      continue; // another piece's cell (ParaView's ghost cells): drawn by its owner
+    }
     const int type = ug ? ug->GetCellType(c) : input->GetCellType(c);
     vtkIdType n;
     const vtkIdType* pts;
@@ -385,9 +409,9 @@ bool HvrInputMesh::ReadInPlace(vtkUnstructuredGridBase* input,
   const HvrScalarSelection& selection)
 {
   vtkUnstructuredGrid* ug = vtkUnstructuredGrid::SafeDownCast(input);
-  if (!ug || !ug->GetCells() || !ug->GetCellTypesArray() || !ug->GetPoints())
+  if (!ug || !ug->GetCells() || !ug->GetCellTypesArray() || !ug->GetPoints() || GhostFlags(input))
   {
-    return false;
+    return false; // (ghost cells: the copy leaves them out)
   }
   const vtkIdType ncells = ug->GetNumberOfCells();
   vtkUnsignedCharArray* types = ug->GetCellTypesArray();

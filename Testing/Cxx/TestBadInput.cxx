@@ -7,6 +7,7 @@
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkNew.h"
@@ -15,6 +16,7 @@
 #include "vtkPoints.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -118,6 +120,24 @@ int TestBadInput(int argc, char* argv[])
     const double lit = scene.Render(g);
     check(lit > 0 && scene.Messages->Errors == 0 && scene.Messages->Warnings == 0,
       "a valid tet renders without messages");
+  }
+  {
+    // Ghost cells (a piece's copies of its neighbours' cells, vtkGhostType): left out, as
+    // their owners draw them; a duplicate drawn twice would double its opacity.
+    auto g = Tets(2);
+    const double once = scene.Render(g);
+    const vtkIdType again[4] = { 0, 1, 2, 3 };
+    g->InsertNextCell(VTK_TETRA, 4, again); // tet 0 once more, flagged a ghost
+    vtkNew<vtkUnsignedCharArray> ghosts;
+    ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
+    ghosts->SetNumberOfValues(3);
+    ghosts->SetValue(0, 0);
+    ghosts->SetValue(1, 0);
+    ghosts->SetValue(2, vtkDataSetAttributes::DUPLICATECELL);
+    g->GetCellData()->AddArray(ghosts);
+    const double lit = scene.Render(g);
+    check(std::fabs(lit - once) <= 1e-6 * once && scene.Messages->Warnings == 0,
+      "a ghost cell is not drawn (" + std::to_string(lit) + " vs " + std::to_string(once) + ")");
   }
   {
     auto g = Tets(1);
