@@ -9,7 +9,8 @@ Two uses:
   * from the command line, to convert an XWD file (e.g. Xvfb's -fbdir framebuffer):
         pvpython gui_screenshot_helper.py XWD_FILE OUT.png [X Y W H]
 
-Environment (GUI use): GUI_SCREENSHOT_XWD (Xvfb's DIR/Xvfb_screen0), GUI_SCREENSHOT_OUT (PNG).
+Environment (GUI use): GUI_SCREENSHOT_XWD (Xvfb's DIR/Xvfb_screen0), GUI_SCREENSHOT_OUT (PNG);
+capture_as(NAME, ...) (scripts/guide_screenshots.sh) writes GUI_SCREENSHOT_DIR/NAME instead.
 """
 import os
 import struct
@@ -187,6 +188,90 @@ def capture():
     box = convert(os.environ["GUI_SCREENSHOT_XWD"], os.environ["GUI_SCREENSHOT_OUT"])
     with open(os.environ["GUI_SCREENSHOT_OUT"] + ".done", "w") as f:
         f.write("%d %d %d %d\n" % box)
+
+
+def capture_as(name, box=None, scale=1):
+    """Like capture(), into $GUI_SCREENSHOT_DIR/name: the box (x, y, w, h) of the screen or the
+    lit part, every scale-th pixel (scale 2: half size) for a modest file."""
+    missing = {"fill_screen", "setup"} - _done
+    if missing:
+        raise RuntimeError("not captured: %s failed" % ", ".join(sorted(missing)))
+    rgb = read_xwd(os.environ["GUI_SCREENSHOT_XWD"])
+    x, y, w, h = box or window_box(rgb)
+    out = os.path.join(os.environ["GUI_SCREENSHOT_DIR"], name)
+    write_png(rgb[y:y + h:scale, x:x + w:scale], out)
+    with open(out + ".done", "w") as f:
+        f.write("%d %d %d %d\n" % (x, y, w, h))
+
+
+def move_window(prefix, x, y, w, h):
+    """Moves and resizes the top-level windows whose title starts with prefix (e.g. the Timer
+    Log dialog), as fill_screen() does the main window."""
+    import ctypes
+
+    x11 = ctypes.CDLL("libX11.so.6")
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XDefaultRootWindow.restype = ctypes.c_ulong
+    x11.XDefaultRootWindow.argtypes = [ctypes.c_void_p]
+    x11.XQueryTree.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.POINTER(ctypes.c_ulong),
+                               ctypes.POINTER(ctypes.c_ulong),
+                               ctypes.POINTER(ctypes.POINTER(ctypes.c_ulong)),
+                               ctypes.POINTER(ctypes.c_uint)]
+    x11.XFetchName.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.POINTER(ctypes.c_char_p)]
+    x11.XMoveResizeWindow.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_int, ctypes.c_int,
+                                      ctypes.c_uint, ctypes.c_uint]
+    x11.XSync.argtypes = [ctypes.c_void_p, ctypes.c_int]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    x11.XFree.argtypes = [ctypes.c_void_p]
+    display = x11.XOpenDisplay(None)
+    if not display:
+        raise RuntimeError("cannot open the X display")
+    moved = 0
+    try:
+        root, parent = ctypes.c_ulong(), ctypes.c_ulong()
+        children, count = ctypes.POINTER(ctypes.c_ulong)(), ctypes.c_uint()
+        x11.XQueryTree(display, x11.XDefaultRootWindow(display), ctypes.byref(root),
+                       ctypes.byref(parent), ctypes.byref(children), ctypes.byref(count))
+        for i in range(count.value):
+            name = ctypes.c_char_p()
+            if x11.XFetchName(display, children[i], ctypes.byref(name)) and name.value:
+                if name.value.startswith(prefix.encode()):
+                    x11.XMoveResizeWindow(display, children[i], x, y, w, h)
+                    moved += 1
+                x11.XFree(name)
+        if children:
+            x11.XFree(children)
+        x11.XSync(display, 0)
+    finally:
+        x11.XCloseDisplay(display)
+    if not moved:
+        raise RuntimeError("no window titled %r found" % prefix)
+
+
+def click(x, y):
+    """A real mouse click at screen position (x, y) through the XTest extension: a combo box
+    opens its popup only for a click that comes from the X server."""
+    import ctypes
+
+    x11 = ctypes.CDLL("libX11.so.6")
+    xtst = ctypes.CDLL("libXtst.so.6")
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XFlush.argtypes = x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    xtst.XTestFakeMotionEvent.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int,
+                                          ctypes.c_ulong]
+    xtst.XTestFakeButtonEvent.argtypes = [ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_ulong]
+    display = x11.XOpenDisplay(None)
+    if not display:
+        raise RuntimeError("cannot open the X display")
+    try:
+        xtst.XTestFakeMotionEvent(display, -1, x, y, 0)
+        xtst.XTestFakeButtonEvent(display, 1, 1, 0)
+        xtst.XTestFakeButtonEvent(display, 1, 0, 50)
+        x11.XFlush(display)
+    finally:
+        x11.XCloseDisplay(display)
 
 
 if __name__ == "__main__":
