@@ -23,7 +23,7 @@ The mesh is the Delaunay tetrahedralization (vtkDelaunay3D) of a graded point se
 The point scalar "field" is the distance to the sphere's surface plus a smooth wave,
 --wave * sin(k x) sin(k y) sin(k z) with k = --wave-number * pi: smooth (linear in each
 tetrahedron once interpolated), lowest at the sphere. Written as a binary .vtu with inline
-data (this VTK's XML reader rejects appended data).
+data (appended data would read as well).
 
 The run checks the cells (all tetrahedra, positive volumes, the box's volume covered, the
 smallest volume relative to the cell's longest edge) and prints them; it exits 1 if a check
@@ -276,7 +276,7 @@ def write_vtu(grid, path):
     w = vtkXMLUnstructuredGridWriter()
     w.SetFileName(path)
     w.SetInputData(grid)
-    w.SetDataModeToBinary()  # inline: this VTK's XML reader rejects appended data
+    w.SetDataModeToBinary()  # inline (appended data reads as well)
     w.SetCompressorTypeToNone()
     if w.Write() != 1:
         raise RuntimeError("could not write %s" % path)

@@ -8,9 +8,9 @@ ParaView's own Volume representation on the same scene, for comparison:
 
 Without --input the plugin's Enzo-like source generates the mesh (each rank its own block).
 Readers give each rank its piece (a .pvtu's pieces are shared out among the ranks); the
-Hybrid Volume representation renders the pieces where they are. Note: this VTK's XML
-readers cannot read .vtu files written with appended data (an expat 2.5 incompatibility);
-write them inline binary (vtkXMLWriter::SetDataModeToBinary).
+Hybrid Volume representation renders the pieces where they are (ghost cells, as in a .pvtu
+saved by parallel ParaView, are left out). Files written by ParaView in any data mode (inline,
+appended, raw, base64, compressed) read fine.
 
 The plugin is found with --plugin, else $HYBRID_VOLUME_PLUGIN, else the build tree next to
 this script, else ParaView's plugin search path (PV_PLUGIN_PATH). It is loaded only where it is

@@ -19,8 +19,8 @@
 
   <!-- Coloring combo box (Active Variable Controls toolbar): Solid Color first (after Apply
        the Surface representation already colors by "density"), so that choosing "density"
-       below is a real change. Solid Color is chosen before switching to Hybrid Volume:
-       choosing it while Hybrid Volume is shown crashes ParaView (see the report). -->
+       below is a real change. (Solid Color while Hybrid Volume is shown draws nothing and
+       no longer crashes ParaView: TestRepresentationProperties.py checks it in pvbatch.) -->
   <pqevent object="pqClientMainWindow/variableToolbar/displayColor/Variables" command="set_string" arguments="Solid Color" />
   <!-- Representation combo box (Representation toolbar). -->
   <pqevent object="pqClientMainWindow/representationToolbar/displayRepresentation/comboBox" command="set_string" arguments="Hybrid Volume" />

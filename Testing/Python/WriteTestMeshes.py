@@ -1,6 +1,7 @@
 # Writes small test meshes for the hybrid-render tests: a tetrahedral grid with a point array
-# "temperature" and a cell array "pressure" as .vtu (inline binary: this VTK's XML reader
-# fails on appended data), as a 2-piece .pvtu and as a legacy .vtk, plus a colour-map preset.
+# "temperature" and a cell array "pressure" as .vtu (inline binary; appended data reads
+# fine too, see WriteCLIInputs.py), as a 2-piece .pvtu and as a legacy .vtk, plus a
+# colour-map preset.
 # Usage: pvpython WriteTestMeshes.py OUTDIR
 import json
 import math
