@@ -284,6 +284,14 @@ if (MPIEXEC_EXECUTABLE)
     set_tests_properties(HybridVolume.MPI.AbortOnOneRank.${_n}.${_r} PROPERTIES
       LABELS "mpi;cli" TIMEOUT 300 RUN_SERIAL ON)
   endforeach ()
+  # Automatic samples on 2 ranks: the pilot frames and the root's choice are collective (no
+  # hang) and every rank samples the chosen depths.
+  add_test(NAME HybridVolume.MPI.AutoSamples.2
+    COMMAND ${MPIEXEC_EXECUTABLE} -n 2 $<TARGET_FILE:hybrid-render> --dataset enzo
+      --cells 20000 --size 128x128 --threads 1 --samples auto --frames 2)
+  set_tests_properties(HybridVolume.MPI.AutoSamples.2 PROPERTIES LABELS "mpi;cli" TIMEOUT 300
+    RUN_SERIAL ON ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+    PASS_REGULAR_EXPRESSION "[0-9]+ samples per ray \\(auto: target error\\)")
 endif ()
 
 # ---- The "Hybrid Volume" representation in pvbatch: serial (with baselines), then 2 and 4
