@@ -40,9 +40,15 @@ double Now()
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// hvr::ParallelFor on vtkSMPTools.
-hvr::ParallelFor SMPFor()
+// hvr::ParallelFor on vtkSMPTools; for benchmarks, HVR_PARALLEL_FOR=tbb runs the frame's loops
+// on oneTBB instead (hvr::TBBFor, when the core was built with it) with `threads` threads.
+hvr::ParallelFor SMPFor(int threads)
 {
+  const char* choice = std::getenv("HVR_PARALLEL_FOR");
+  if (choice && std::string(choice) == "tbb" && hvr::HasTBB())
+  {
+    return hvr::TBBFor(threads);
+  }
   return [](int64_t n, int64_t grain, const hvr::RangeFunction& f)
   {
     if (n > 0)
@@ -590,7 +596,8 @@ bool vtkHybridUnstructuredVolumeMapper::RunFrame(const FrameSetup& s, bool paral
           return false;
         };
       }
-      ok = in.Frame.Render(mesh, s.View, in.TF, options, comm, SMPFor(), in.Result);
+      ok = in.Frame.Render(
+        mesh, s.View, in.TF, options, comm, SMPFor(this->NumberOfThreads), in.Result);
       if (parallel && in.Result.Aborted)
       {
         ranks.FinishAbortNotices(); // collective: every rank knows the frame was aborted
