@@ -79,31 +79,44 @@ std::string NotRigid(const double mv[16])
   return std::string();
 }
 
-// Writes p = K [R | t] with K in the core's form (a frustum or box matrix: x from x and z,
-// y from y and z, depth from z only) and [R | t] rigid: mvOut = [R | t] mv, pOut = K. This is
-// what an off-axis frustum (its eye position and turned screen), a stereo eye or a
-// perspective view shear put into VTK's projection: a move or turn of the eye. Returns the
-// reason if p is none of these.
-std::string Factor(const double mv[16], const double p[16], double mvOut[16], double pOut[16])
+// A projection p = K [R | t] taken apart (see Factor): p with w normalized, the view
+// direction and eye position in eye coordinates, and the image axes of K.
+struct Factors
 {
   double q[16];
+  bool ortho = false;
+  double d[3];                   ///< the view direction
+  double e[3] = { 0, 0, 0 };     ///< the eye position (the origin for a box)
+  double right[3], up[3];        ///< the image axes
+  double fx = 0, fy = 0;         ///< K's focal lengths (or scales)
+  double cx = 0, cy = 0, kz = 0; ///< x and y along d, depth along d
+};
+
+// The same projection with w normalized: |w's linear part| = 1 (perspective: w is then
+// the depth along the view direction) or w = 1 (orthographic).
+std::string NormalizeW(const double p[16], Factors& f)
+{
   const double* lw = p + 12;
   const double k = Norm(lw);
-  const bool ortho = !(k > Tolerance * std::fabs(p[15]));
-  // The same projection with w normalized: |w's linear part| = 1 (perspective: w is then
-  // the depth along the view direction) or w = 1 (orthographic).
-  const double s = ortho ? (p[15] != 0 ? 1.0 / p[15] : 0.0) : 1.0 / k;
+  f.ortho = !(k > Tolerance * std::fabs(p[15]));
+  const double s = f.ortho ? (p[15] != 0 ? 1.0 / p[15] : 0.0) : 1.0 / k;
   if (!(s != 0) || !std::isfinite(s))
   {
     return "the projection's w row is zero";
   }
   for (int i = 0; i < 16; ++i)
   {
-    q[i] = p[i] * s;
+    f.q[i] = p[i] * s;
   }
-  const double *lx = q, *ly = q + 4, *lz = q + 8;
-  double d[3], e[3] = { 0, 0, 0 }; // view direction and eye position, in eye coordinates
-  if (ortho)
+  return std::string();
+}
+
+// The view direction d and (perspective) the eye position e, in eye coordinates.
+std::string FindViewDirectionAndEye(Factors& f)
+{
+  const double *lx = f.q, *ly = f.q + 4, *lz = f.q + 8;
+  double* d = f.d;
+  if (f.ortho)
   {
     // Rays are parallel and x, y constant along them: along lx x ly, towards growing depth.
     Cross(lx, ly, d);
@@ -117,84 +130,99 @@ std::string Factor(const double mv[16], const double p[16], double mvOut[16], do
     {
       d[i] *= sign / n;
     }
+    return std::string();
   }
-  else
+  for (int i = 0; i < 3; ++i)
+  {
+    d[i] = f.q[12 + i];
+  }
+  // The eye: x, y and w are zero there.
+  double c[3];
+  Cross(ly, d, c);
+  const double det = Dot(lx, c);
+  if (!(std::fabs(det) > Tolerance * Norm(lx) * Norm(ly)))
+  {
+    return "the projection is degenerate (its x, y and w rows are dependent)";
+  }
+  const double b[3] = { -f.q[3], -f.q[7], -f.q[15] };
+  // Cramer's rule on the rows lx, ly, d.
+  double a0[3], a1[3], a2[3];
+  Cross(ly, d, a0);
+  Cross(d, lx, a1);
+  Cross(lx, ly, a2);
+  for (int i = 0; i < 3; ++i)
+  {
+    f.e[i] = (b[0] * a0[i] + b[1] * a1[i] + b[2] * a2[i]) / det;
+  }
+  return std::string();
+}
+
+// y = fy Up + cy d, x = fx Right + skew Up + cx d, depth = kz d (+ nothing across); the
+// reason if the image axes are not perpendicular or the depth varies across the view.
+std::string FindImageAxes(Factors& f)
+{
+  const double *lx = f.q, *ly = f.q + 4, *lz = f.q + 8;
+  const double* d = f.d;
+  double* up = f.up;
+  double* right = f.right;
+  f.cy = Dot(ly, d);
+  for (int i = 0; i < 3; ++i)
+  {
+    up[i] = ly[i] - f.cy * d[i];
+  }
+  f.fy = Norm(up);
+  f.cx = Dot(lx, d);
+  double skew = 0;
+  if (f.fy > 0)
   {
     for (int i = 0; i < 3; ++i)
     {
-      d[i] = q[12 + i];
-    }
-    // The eye: x, y and w are zero there.
-    double c[3];
-    Cross(ly, d, c);
-    const double det = Dot(lx, c);
-    if (!(std::fabs(det) > Tolerance * Norm(lx) * Norm(ly)))
-    {
-      return "the projection is degenerate (its x, y and w rows are dependent)";
-    }
-    const double b[3] = { -q[3], -q[7], -q[15] };
-    // Cramer's rule on the rows lx, ly, d.
-    double a0[3], a1[3], a2[3];
-    Cross(ly, d, a0);
-    Cross(d, lx, a1);
-    Cross(lx, ly, a2);
-    for (int i = 0; i < 3; ++i)
-    {
-      e[i] = (b[0] * a0[i] + b[1] * a1[i] + b[2] * a2[i]) / det;
-    }
-  }
-  // y = fy Up + cy d, x = fx Right + skew Up + cx d, depth = kz d (+ nothing across).
-  const double cy = Dot(ly, d);
-  double up[3] = { ly[0] - cy * d[0], ly[1] - cy * d[1], ly[2] - cy * d[2] };
-  const double fy = Norm(up);
-  const double cx = Dot(lx, d);
-  double right[3];
-  double skew = 0, fx = 0;
-  if (fy > 0)
-  {
-    for (double& u : up)
-    {
-      u /= fy;
+      up[i] /= f.fy;
     }
     skew = Dot(lx, up);
     for (int i = 0; i < 3; ++i)
     {
-      right[i] = lx[i] - cx * d[i] - skew * up[i];
+      right[i] = lx[i] - f.cx * d[i] - skew * up[i];
     }
-    fx = Norm(right);
+    f.fx = Norm(right);
   }
-  if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
+  if (!(f.fx > 0) || !(f.fy > 0) || !std::isfinite(f.fx) || !std::isfinite(f.fy))
   {
     return "the projection is degenerate (it maps the view to a line or a point)";
   }
-  for (double& r : right)
+  for (int i = 0; i < 3; ++i)
   {
-    r /= fx;
+    right[i] /= f.fx;
   }
-  if (std::fabs(skew) > Tolerance * fx)
+  if (std::fabs(skew) > Tolerance * f.fx)
   {
     return "the projection is skewed (its image axes are not perpendicular: skew " +
-      Number(skew / fx) + ")";
+      Number(skew / f.fx) + ")";
   }
-  const double kz = Dot(lz, d);
-  const double across[3] = { lz[0] - kz * d[0], lz[1] - kz * d[1], lz[2] - kz * d[2] };
+  f.kz = Dot(lz, d);
+  const double across[3] = { lz[0] - f.kz * d[0], lz[1] - f.kz * d[1], lz[2] - f.kz * d[2] };
   if (Norm(across) > Tolerance * Norm(lz))
   {
-    return ortho ? "the parallel projection is oblique (a view shear: its rays are not "
-                   "perpendicular to its depth planes)"
-                 : "the projection's depth planes are not perpendicular to the view direction";
+    return f.ortho ? "the parallel projection is oblique (a view shear: its rays are not "
+                     "perpendicular to its depth planes)"
+                   : "the projection's depth planes are not perpendicular to the view direction";
   }
-  // [R | t]: rows right, up, -d; the eye goes to the origin.
+  return std::string();
+}
+
+// mvOut = [R | t] mv: rows right, up, -d; the eye goes to the origin.
+void WriteModelView(const Factors& f, const double mv[16], double mvOut[16])
+{
   double rt[16] = { 0 };
   for (int i = 0; i < 3; ++i)
   {
-    rt[i] = right[i];
-    rt[4 + i] = up[i];
-    rt[8 + i] = -d[i];
+    rt[i] = f.right[i];
+    rt[4 + i] = f.up[i];
+    rt[8 + i] = -f.d[i];
   }
   for (int r = 0; r < 3; ++r)
   {
-    rt[4 * r + 3] = -Dot(rt + 4 * r, e);
+    rt[4 * r + 3] = -Dot(rt + 4 * r, f.e);
   }
   rt[15] = 1;
   for (int r = 0; r < 4; ++r)
@@ -209,27 +237,57 @@ std::string Factor(const double mv[16], const double p[16], double mvOut[16], do
       mvOut[4 * r + c] = v;
     }
   }
+}
+
+// pOut = K in the core's form: a frustum or box matrix.
+void WriteProjection(const Factors& f, double pOut[16])
+{
   for (int i = 0; i < 16; ++i)
   {
     pOut[i] = 0;
   }
-  pOut[0] = fx;
-  pOut[5] = fy;
-  pOut[10] = -kz;
-  if (ortho)
+  pOut[0] = f.fx;
+  pOut[5] = f.fy;
+  pOut[10] = -f.kz;
+  if (f.ortho)
   {
-    pOut[3] = q[3];
-    pOut[7] = q[7];
-    pOut[11] = q[11];
+    pOut[3] = f.q[3];
+    pOut[7] = f.q[7];
+    pOut[11] = f.q[11];
     pOut[15] = 1;
   }
   else
   {
-    pOut[2] = -cx;
-    pOut[6] = -cy;
-    pOut[11] = Dot(lz, e) + q[11];
+    pOut[2] = -f.cx;
+    pOut[6] = -f.cy;
+    pOut[11] = Dot(f.q + 8, f.e) + f.q[11];
     pOut[14] = -1;
   }
+}
+
+// Writes p = K [R | t] with K in the core's form (a frustum or box matrix: x from x and z,
+// y from y and z, depth from z only) and [R | t] rigid: mvOut = [R | t] mv, pOut = K. This is
+// what an off-axis frustum (its eye position and turned screen), a stereo eye or a
+// perspective view shear put into VTK's projection: a move or turn of the eye. Returns the
+// reason if p is none of these.
+std::string Factor(const double mv[16], const double p[16], double mvOut[16], double pOut[16])
+{
+  Factors f;
+  std::string error = NormalizeW(p, f);
+  if (error.empty())
+  {
+    error = FindViewDirectionAndEye(f);
+  }
+  if (error.empty())
+  {
+    error = FindImageAxes(f);
+  }
+  if (!error.empty())
+  {
+    return error;
+  }
+  WriteModelView(f, mv, mvOut);
+  WriteProjection(f, pOut);
   return std::string();
 }
 } // namespace
