@@ -1,7 +1,11 @@
 vtk_module_add_module(HybridVolume::Rendering
   CLASSES vtkHybridUnstructuredVolumeMapper
-  SOURCES HvrControllerCommunicator.cxx HvrFrameQuality.cxx HvrFrameSetup.cxx HvrImageDraw.cxx HvrInputMesh.cxx
-  PRIVATE_HEADERS HvrControllerCommunicator.h HvrFrameQuality.h HvrFrameSetup.h HvrImageDraw.h HvrInputMesh.h)
+  SOURCES HvrControllerCommunicator.cxx HvrFrameAgreement.cxx HvrFrameObservers.cxx
+    HvrFrameQuality.cxx HvrFrameReport.cxx HvrFrameRun.cxx HvrFrameSetup.cxx HvrImageDraw.cxx
+    HvrInputMesh.cxx
+  PRIVATE_HEADERS HvrControllerCommunicator.h HvrFrameAgreement.h HvrFrameObservers.h
+    HvrFrameQuality.h HvrFrameReport.h HvrFrameRun.h HvrFrameSetup.h HvrImageDraw.h
+    HvrInputMesh.h)
 # The algorithm is plain C++ in Rendering/Core; this module is the VTK glue around it.
 vtk_module_link(HybridVolume::Rendering PRIVATE HybridVolume::Core)
 # MPI is optional: without VTK::ParallelMPI (or with HYBRID_VOLUME_USE_MPI off) the

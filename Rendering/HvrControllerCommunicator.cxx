@@ -115,6 +115,23 @@ void HvrControllerCommunicator::FinishAbortNotices()
 #endif
 }
 
+std::function<bool()> HvrControllerCommunicator::AbortCheck(std::function<bool()> mine)
+{
+  return [this, mine]()
+  {
+    if (this->AbortNotified())
+    {
+      return true;
+    }
+    if (mine())
+    {
+      this->NotifyAbort();
+      return true;
+    }
+    return false;
+  };
+}
+
 bool HvrControllerCommunicator::UsesMPI() const
 {
 #if HVR_USE_MPI

@@ -15,7 +15,8 @@
 #include "HvrComm.h"
 #include "vtkType.h" // for vtkIdType
 
-#include <memory> // for std::unique_ptr
+#include <functional> // for std::function
+#include <memory>     // for std::unique_ptr
 
 class vtkMultiProcessController;
 
@@ -49,6 +50,11 @@ public:
   /// agreed): receives every notice sent during it and completes this rank's sends, so that
   /// none is left over for the next frame.
   void FinishAbortNotices();
+  /// An abort check for the frame on this communicator: true once another rank's notice has
+  /// arrived, or once `mine` (this rank's own check) asks to abort, which then tells the
+  /// others (NotifyAbort). So the ranks stop at their next check rather than at the end of
+  /// the sampling step they are in; the frame's agreement after each step is unchanged.
+  std::function<bool()> AbortCheck(std::function<bool()> mine);
   ///@}
 
 private:

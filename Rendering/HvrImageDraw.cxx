@@ -91,6 +91,26 @@ bool HvrImageDraw::Draw(vtkRenderer* ren,
   return true;
 }
 
+bool HvrImageDraw::DrawFloats(vtkRenderer* ren,
+  int width,
+  int height,
+  const std::vector<float>& rgba,
+  bool smooth)
+{
+  const size_t n = 4 * static_cast<size_t>(width) * height;
+  if (width <= 0 || height <= 0 || rgba.size() != n)
+  {
+    return false;
+  }
+  this->Bytes.resize(n);
+  for (size_t i = 0; i < n; ++i)
+  {
+    const float v = rgba[i] * 255.f + 0.5f;
+    this->Bytes[i] = static_cast<unsigned char>(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
+  }
+  return this->Draw(ren, width, height, this->Bytes.data(), smooth);
+}
+
 void HvrImageDraw::ReleaseGraphicsResources(vtkWindow* w)
 {
   this->Texture->ReleaseGraphicsResources(w);

@@ -9,6 +9,8 @@
 #include "vtkNew.h"
 #include "vtkOpenGLHelper.h"
 
+#include <vector>
+
 class vtkRenderer;
 class vtkTextureObject;
 class vtkWindow;
@@ -27,11 +29,19 @@ public:
     int height,
     const unsigned char* rgba,
     bool smooth = false);
+  /// As Draw, from premultiplied RGBA floats in [0, 1] (4 x width x height of them, else
+  /// nothing is drawn and false), rounded to bytes and clamped.
+  bool DrawFloats(vtkRenderer* ren,
+    int width,
+    int height,
+    const std::vector<float>& rgba,
+    bool smooth = false);
   void ReleaseGraphicsResources(vtkWindow* w);
 
 private:
   vtkNew<vtkTextureObject> Texture;
   vtkOpenGLHelper Quad;
+  std::vector<unsigned char> Bytes; ///< DrawFloats's image
   HvrImageDraw(const HvrImageDraw&) = delete;
   void operator=(const HvrImageDraw&) = delete;
 };

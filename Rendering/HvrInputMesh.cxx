@@ -1,5 +1,6 @@
 #include "HvrInputMesh.h"
 
+#include "vtkAbstractVolumeMapper.h"
 #include "vtkCellArray.h"
 #include "vtkCellTypes.h"
 #include "vtkDataArray.h"
@@ -74,6 +75,26 @@ void HvrInputMesh::Clear()
   this->Scalars.clear();
   this->Scalars.shrink_to_fit();
   this->HasRange = false;
+}
+
+bool HvrInputMesh::Update(vtkAbstractVolumeMapper* mapper,
+  vtkUnstructuredGridBase* input,
+  const HvrScalarSelection& selection,
+  vtkMatrix4x4* matrix)
+{
+  if (!input)
+  {
+    vtkErrorWithObjectMacro(mapper, "No input to render.");
+  }
+  int cellFlag = -1;
+  vtkDataArray* scalars = input ? vtkAbstractMapper::GetScalars(input,
+                                    mapper->GetScalarMode(),
+                                    mapper->GetArrayAccessMode(),
+                                    mapper->GetArrayId(),
+                                    mapper->GetArrayName(),
+                                    cellFlag)
+                                : nullptr;
+  return this->Update(mapper, input, scalars, cellFlag, selection, matrix, mapper->GetArrayName());
 }
 
 bool HvrInputMesh::Update(vtkObject* owner,

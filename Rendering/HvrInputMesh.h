@@ -17,6 +17,7 @@
 #include <vector>
 
 class vtkDataArray;
+class vtkAbstractVolumeMapper;
 class vtkDataSet;
 class vtkMatrix4x4;
 class vtkObject;
@@ -61,6 +62,14 @@ public:
     const HvrScalarSelection& selection,
     vtkMatrix4x4* matrix,
     const char* arrayName);
+
+  /// Update() with the scalar array `mapper` selects on `input` (its ScalarMode,
+  /// ArrayAccessMode, ArrayId and ArrayName), reporting on `mapper`; an error "No input to
+  /// render." when `input` is null.
+  bool Update(vtkAbstractVolumeMapper* mapper,
+    vtkUnstructuredGridBase* input,
+    const HvrScalarSelection& selection,
+    vtkMatrix4x4* matrix);
 
   hvr::TetMesh Mesh() const;
   /// Finite scalar range of the copy; false if it has no finite scalar.

@@ -497,9 +497,13 @@ private:
   vtkHybridUnstructuredVolumeMapper(const vtkHybridUnstructuredVolumeMapper&) = delete;
   void operator=(const vtkHybridUnstructuredVolumeMapper&) = delete;
 
-  // The steps of Render(), after the input is brought up to date.
+  // The steps of Render().
+  /** Brings the input mesh up to date; false if it cannot be rendered. */
+  bool UpdateInput(vtkVolume* vol);
   struct FrameSetup;
   bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, bool parallel, FrameSetup& setup);
+  /** The frame's options from the mapper's settings. */
+  void SetFrameOptions(FrameSetup& setup);
   bool RunFrame(const FrameSetup& setup, bool parallel);
   void DrawImage(vtkRenderer* ren, int width, int height, bool smooth);
   /** Still or interactive, image sample distance, samples (collective in parallel). */
