@@ -568,7 +568,9 @@ void PrintSummary(const RenderOptions& opt,
       (Ranks() > 1 ? std::string(", threshold ") + threshold
                    : std::string(" (mode and threshold have no effect on one process)"));
   }
-  const std::string samples = opt.Samples > 0 ? std::to_string(opt.Samples) : "auto";
+  const std::string samples = opt.Integration == "exact"
+    ? std::string("exact integration, no")
+    : (opt.Samples > 0 ? std::to_string(opt.Samples) : std::string("auto"));
   std::printf("hybrid-render: %s, %s, %d x %d, %s samples per ray, tf %s, camera %s, %d %s, %s\n",
     mesh.Name.c_str(),
     cells.c_str(),
