@@ -232,6 +232,9 @@ void Frame::AssessCells()
   }
 }
 
+// What can bound ChooseFromPilots' choice, by the code rank 0 sends in the reduction.
+const char* const SampleBounds[] = { "target error", "minimum", "maximum", "no visible cells" };
+
 bool Frame::RenderPilots(double zmin,
   double zmax,
   const std::vector<uint8_t>& blocks,
@@ -381,9 +384,8 @@ int Frame::ChooseSamplesPerRay(double zmin, double zmax)
   if (this->Rank == 0 && ok)
   {
     a.Samples = ChooseFromPilots(pilots[0], pilots[1], pilots[2], ao);
-    const char* bounds[] = { "target error", "minimum", "maximum", "no visible cells" };
     int code = 0;
-    while (code < 3 && a.Samples.Bound != bounds[code])
+    while (code < 3 && a.Samples.Bound != SampleBounds[code])
     {
       ++code;
     }
@@ -401,9 +403,8 @@ int Frame::ChooseSamplesPerRay(double zmin, double zmax)
     a.Samples.Samples = std::max(1, ao.MinSamples);
     return a.Samples.Samples;
   }
-  const char* bounds[] = { "target error", "minimum", "maximum", "no visible cells" };
   a.Samples.Samples = static_cast<int>(choice[0]);
-  a.Samples.Bound = bounds[std::min(3, static_cast<int>(choice[1]))];
+  a.Samples.Bound = SampleBounds[std::min(3, static_cast<int>(choice[1]))];
   a.Samples.EstimatedError = choice[2];
   a.Samples.Order = choice[3];
   a.Samples.PilotErrors[0] = choice[4];
