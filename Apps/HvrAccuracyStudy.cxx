@@ -4,7 +4,6 @@
 
 #include "vtkFloatArray.h"
 #include "vtkNew.h"
-#include "vtkRenderWindow.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +25,7 @@ struct Frame
 
 /// Renders `frames` frames with the mapper's current settings; keeps the fastest's time and
 /// the last image and statistics.
-Frame RenderConfiguration(vtkRenderWindow* window,
+Frame RenderConfiguration(const std::function<void()>& render,
   vtkHybridUnstructuredVolumeMapper* mapper,
   int frames)
 {
@@ -34,7 +33,7 @@ Frame RenderConfiguration(vtkRenderWindow* window,
   f.Seconds = -1;
   for (int i = 0; i < std::max(1, frames); ++i)
   {
-    window->Render();
+    render();
     const double s = mapper->GetLastFrameSeconds();
     f.FirstSeconds = i == 0 ? s : f.FirstSeconds;
     f.Seconds = f.Seconds < 0 ? s : std::min(f.Seconds, s);
@@ -109,7 +108,7 @@ bool ParseStudyConfigurations(const std::string& list,
   return true;
 }
 
-nlohmann::ordered_json RunAccuracyStudy(vtkRenderWindow* window,
+nlohmann::ordered_json RunAccuracyStudy(const std::function<void()>& render,
   vtkHybridUnstructuredVolumeMapper* mapper,
   const std::vector<std::string>& configs,
   double targetError,
@@ -117,14 +116,14 @@ nlohmann::ordered_json RunAccuracyStudy(vtkRenderWindow* window,
 {
   const int samples0 = mapper->GetSamplesPerRay(), mode0 = mapper->GetIntegrationMode();
   mapper->SetIntegrationModeToExact();
-  const Frame exact = RenderConfiguration(window, mapper, 1);
+  const Frame exact = RenderConfiguration(render, mapper, 1);
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const std::string& c : configs)
   {
     mapper->SetIntegrationMode(c == "exact" ? vtkHybridUnstructuredVolumeMapper::EXACT
                                             : vtkHybridUnstructuredVolumeMapper::SAMPLED);
     mapper->SetSamplesPerRay(c == "exact" ? samples0 : (c == "auto" ? 0 : std::atoi(c.c_str())));
-    const Frame f = RenderConfiguration(window, mapper, frames);
+    const Frame f = RenderConfiguration(render, mapper, frames);
     nlohmann::ordered_json row;
     row["configuration"] = c;
     row["samples_per_ray"] = f.Stats.value("samples_per_ray", 0);

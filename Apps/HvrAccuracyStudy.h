@@ -11,11 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
 class vtkHybridUnstructuredVolumeMapper;
-class vtkRenderWindow;
 
 namespace hvr
 {
@@ -24,14 +24,14 @@ bool ParseStudyConfigurations(const std::string& list,
   std::vector<std::string>& configs,
   std::string& error);
 
-/// Collective (every rank renders every configuration); the rows are meaningful on the rank
-/// that collects the image (rank 0): one object per configuration {configuration,
-/// samples_per_ray, bound, seconds (the fastest frame), first_seconds (the first: with
-/// automatic samples, the one that ran the pilots), rmse, max_error, within_target} (errors
-/// in [0, 1]). Before the configurations, the mapper renders the exact yardstick, so the
-/// first "auto" frame is a new frame (the pilots run).
-/// Leaves the mapper as it found it.
-nlohmann::ordered_json RunAccuracyStudy(vtkRenderWindow* window,
+/// `render` renders one frame with the mapper (collective: every rank renders every configuration);
+/// the rows are meaningful on the rank that collects the image (rank 0): one object per
+/// configuration {configuration, samples_per_ray, bound, seconds (the fastest frame), first_seconds
+/// (the first: with automatic samples, the one that ran the pilots), rmse, max_error,
+/// within_target} (errors in [0, 1]). Before the configurations, the mapper renders the exact
+/// yardstick, so the first "auto" frame is a new frame (the pilots run). Leaves the mapper as it
+/// found it.
+nlohmann::ordered_json RunAccuracyStudy(const std::function<void()>& render,
   vtkHybridUnstructuredVolumeMapper* mapper,
   const std::vector<std::string>& configs,
   double targetError,

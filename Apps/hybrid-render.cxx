@@ -14,6 +14,7 @@
 #include "vtkDummyController.h"
 #include "vtkEnzoLikeSource.h"
 #include "vtkFloatArray.h"
+#include "vtkImageData.h"
 #include "vtkImageWriter.h"
 #include "vtkMPIController.h"
 #include "vtkMultiProcessController.h"
@@ -270,8 +271,21 @@ struct Scene
   vtkNew<vtkVolumeProperty> Property;
   vtkNew<vtkVolume> Volume;
   vtkNew<vtkRenderer> Renderer;
-  vtkNew<vtkRenderWindow> Window;
+  /// Only where OpenGL is used (VTK's mappers) or asked for aborts (--test-abort-rank): the
+  /// hybrid mapper renders without a window (RenderImage), so it needs no X server.
+  vtkSmartPointer<vtkRenderWindow> Window;
   double UnitDistance = 1;
+  int Width = 0, Height = 0;
+  /// One frame: the hybrid mapper's image, or the window's render with VTK's mapper.
+  bool Render()
+  {
+    if (this->Mapper == this->Hybrid.Get())
+    {
+      return this->Hybrid->RenderImage(this->Renderer, this->Volume, this->Width, this->Height);
+    }
+    this->Window->Render();
+    return true;
+  }
 };
 
 void BuildTransferFunction(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
@@ -385,9 +399,17 @@ void BuildScene(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
   scene.Volume->SetProperty(scene.Property);
   scene.Renderer->AddVolume(scene.Volume);
   scene.Renderer->SetBackground(opt.Background.data());
-  scene.Window->SetOffScreenRendering(1);
-  scene.Window->SetSize(opt.Width, opt.Height);
-  scene.Window->AddRenderer(scene.Renderer);
+  scene.Width = opt.Width;
+  scene.Height = opt.Height;
+  if (opt.Mapper != "hybrid" || opt.TestAbortRank >= 0)
+  {
+    // A window is created (and its X connection opened) only when it is rendered: for the
+    // abort test it only carries the AbortCheckEvent.
+    scene.Window = vtkSmartPointer<vtkRenderWindow>::New();
+    scene.Window->SetOffScreenRendering(1);
+    scene.Window->SetSize(opt.Width, opt.Height);
+    scene.Window->AddRenderer(scene.Renderer);
+  }
   SetUpCamera(opt, mesh, scene.Renderer->GetActiveCamera());
   double bounds[6];
   std::copy(mesh.Bounds, mesh.Bounds + 6, bounds);
@@ -460,7 +482,7 @@ double RenderFrames(const RenderOptions& opt, Scene& scene)
   for (int f = 0; f < opt.Frames; ++f)
   {
     const double t0 = Now();
-    scene.Window->Render();
+    scene.Render();
     seconds = Now() - t0;
     abort.Armed = false;
     if (opt.TestAbortRank >= 0)
@@ -469,7 +491,10 @@ double RenderFrames(const RenderOptions& opt, Scene& scene)
     }
   }
   scene.Hybrid->RemoveObservers(vtkCommand::ProgressEvent);
-  scene.Window->RemoveObservers(vtkCommand::AbortCheckEvent);
+  if (scene.Window)
+  {
+    scene.Window->RemoveObservers(vtkCommand::AbortCheckEvent);
+  }
   return seconds;
 }
 
@@ -507,15 +532,30 @@ JSON FrameStatistics(const RenderOptions& opt, Scene& scene)
 
 void WriteImage(const RenderOptions& opt, Scene& scene)
 {
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(scene.Window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff(); // keep the stats of the timed frame
-  grab->Update();
+  vtkSmartPointer<vtkImageData> image;
+  if (opt.Mapper == "hybrid")
+  {
+    vtkNew<vtkFloatArray> rgba;
+    scene.Hybrid->GetLastImage(rgba);
+    image = hvr::ComposeOverBackground(rgba, opt.Width, opt.Height, opt.Background.data());
+    if (!image)
+    {
+      throw CLIError("no image was rendered (see the messages above)", 1);
+    }
+  }
+  else
+  {
+    vtkNew<vtkWindowToImageFilter> grab;
+    grab->SetInput(scene.Window);
+    grab->SetInputBufferTypeToRGB();
+    grab->ReadFrontBufferOff();
+    grab->ShouldRerenderOff(); // keep the stats of the timed frame
+    grab->Update();
+    image = grab->GetOutput();
+  }
   vtkSmartPointer<vtkImageWriter> writer = hvr::NewImageWriter(opt.Output);
   writer->SetFileName(opt.Output.c_str());
-  writer->SetInputConnection(grab->GetOutputPort());
+  writer->SetInputData(image);
   writer->Write();
   if (writer->GetErrorCode() != 0)
   {
@@ -601,7 +641,14 @@ void PrintSummary(const RenderOptions& opt,
   {
     std::printf("mapper %s: frame = window render below\n", opt.Mapper.c_str());
   }
-  std::printf("window render (wall, incl. OpenGL): %.4f s\n", renderSeconds);
+  if (opt.Mapper == "hybrid")
+  {
+    std::printf("render (wall, the mapper's RenderImage, no OpenGL): %.4f s\n", renderSeconds);
+  }
+  else
+  {
+    std::printf("window render (wall, incl. OpenGL): %.4f s\n", renderSeconds);
+  }
 }
 
 /// The frame's statistics with hybrid-render's members added, to opt.Stats.
@@ -670,8 +717,8 @@ void Run(const RenderOptions& opt)
   }
   if (!opt.Study.empty()) // collective; after the timed frame's outputs
   {
-    const JSON rows =
-      hvr::RunAccuracyStudy(scene.Window, scene.Hybrid, opt.Study, opt.TargetError, opt.Frames);
+    const JSON rows = hvr::RunAccuracyStudy(
+      [&scene]() { scene.Render(); }, scene.Hybrid, opt.Study, opt.TargetError, opt.Frames);
     if (Rank() == 0)
     {
       std::printf("%s", hvr::AccuracyStudyTable(rows, opt.TargetError).c_str());

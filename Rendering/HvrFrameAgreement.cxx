@@ -83,7 +83,8 @@ std::string Refusal(const Terms& mine,
 } // namespace
 
 HvrFrameView HvrAgreeOnView(vtkObject* owner,
-  vtkRenderer* ren,
+  vtkCamera* camera,
+  double aspect,
   int width,
   int height,
   int viewportWidth,
@@ -97,7 +98,8 @@ HvrFrameView HvrAgreeOnView(vtkObject* owner,
   HvrCameraMatrices matrices;
   std::string cameraError;
   Terms mine;
-  mine.ViewOk = HvrViewFromRenderer(ren, width, height, matrices, v.ZBufferView, cameraError);
+  mine.ViewOk =
+    HvrViewFromCamera(camera, aspect, width, height, matrices, v.ZBufferView, cameraError);
   mine.Viewport[0] = viewportWidth;
   mine.Viewport[1] = viewportHeight;
   if (mine.ViewOk)

@@ -10,7 +10,7 @@
 
 class vtkMultiProcessController;
 class vtkObject;
-class vtkRenderer;
+class vtkCamera;
 
 /// The view of one frame and the scalar range of its transfer function.
 struct HvrFrameView
@@ -21,8 +21,8 @@ struct HvrFrameView
   double Range[2] = { 0, 1 }; ///< of the transfer function ([0, 1]: no finite scalar anywhere)
 };
 
-/// The view of the renderer's camera (HvrViewFromRenderer) for an image of width x height
-/// over a viewport of viewportWidth x viewportHeight, and the scalar range of this rank's
+/// The view of the camera (HvrViewFromCamera, at the viewport's `aspect`) for an image of width x
+/// height over a viewport of viewportWidth x viewportHeight, and the scalar range of this rank's
 /// piece (`scalarRange`, null if it has no finite scalar). With a controller (`parallel`)
 /// the ranks first agree (collective: one all-reduce) on the viewport size and a usable
 /// camera, and reduce the clipping and scalar ranges. Every rank must sample the same
@@ -34,7 +34,8 @@ struct HvrFrameView
 /// ranks' clipping ranges, which cannot happen for valid views: the frame then goes on (it is
 /// collective) with this rank's own range.
 HvrFrameView HvrAgreeOnView(vtkObject* owner,
-  vtkRenderer* ren,
+  vtkCamera* camera,
+  double aspect,
   int width,
   int height,
   int viewportWidth,

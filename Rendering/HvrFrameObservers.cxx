@@ -14,9 +14,9 @@ namespace
 // an OpenGL context of its own, after which the image was drawn into the wrong framebuffer
 // (the GUI showed the background only).
 template<class F>
-void KeepOpenGL(vtkRenderWindow* window, F&& call)
+void KeepOpenGL(vtkRenderWindow* window, bool openGL, F&& call)
 {
-  vtkOpenGLRenderWindow* gl = vtkOpenGLRenderWindow::SafeDownCast(window);
+  vtkOpenGLRenderWindow* gl = openGL ? vtkOpenGLRenderWindow::SafeDownCast(window) : nullptr;
   vtkOpenGLState* state = gl ? gl->GetState() : nullptr;
   if (state)
   {
@@ -34,24 +34,31 @@ void KeepOpenGL(vtkRenderWindow* window, F&& call)
 }
 } // namespace
 
-void HvrReportProgress(vtkAlgorithm* algorithm, vtkRenderWindow* window, double fraction)
+void HvrReportProgress(vtkAlgorithm* algorithm,
+  vtkRenderWindow* window,
+  bool openGL,
+  double fraction)
 {
-  KeepOpenGL(window, [algorithm, fraction]() { algorithm->UpdateProgress(fraction); });
+  KeepOpenGL(window, openGL, [algorithm, fraction]() { algorithm->UpdateProgress(fraction); });
 }
 
-void HvrObserveFrame(vtkAlgorithm* algorithm, vtkRenderWindow* window, hvr::FrameOptions& options)
+void HvrObserveFrame(vtkAlgorithm* algorithm,
+  vtkRenderWindow* window,
+  bool openGL,
+  hvr::FrameOptions& options)
 {
-  options.Progress = [algorithm, window](double f)
+  options.Progress = [algorithm, window, openGL](double f)
   {
     if (f < 1.0)
     {
-      HvrReportProgress(algorithm, window, f);
+      HvrReportProgress(algorithm, window, openGL, f);
     }
   };
-  options.Abort = [window]()
+  options.Abort = [window, openGL]()
   {
     bool abort = false;
-    KeepOpenGL(window, [window, &abort]() { abort = window && window->CheckAbortStatus() != 0; });
+    KeepOpenGL(
+      window, openGL, [window, &abort]() { abort = window && window->CheckAbortStatus() != 0; });
     return abort;
   };
 }

@@ -12,13 +12,21 @@
 class vtkAlgorithm;
 class vtkRenderWindow;
 
-/// algorithm->UpdateProgress(fraction), the window's OpenGL context and state kept.
-void HvrReportProgress(vtkAlgorithm* algorithm, vtkRenderWindow* window, double fraction);
+/// algorithm->UpdateProgress(fraction), the window's OpenGL context and state kept (with
+/// `openGL`: the frame is drawn into that window; without, the window is asked only for
+/// aborts and its OpenGL is never touched, so it needs no X server).
+void HvrReportProgress(vtkAlgorithm* algorithm,
+  vtkRenderWindow* window,
+  bool openGL,
+  double fraction);
 
 /// Sets the frame's Progress (HvrReportProgress below 1: the core reports 1 itself before the
 /// image is drawn, which is the caller's to report once the frame is over) and Abort (the
 /// window's CheckAbortStatus(); never with no window), both keeping the window's OpenGL
-/// context and state.
-void HvrObserveFrame(vtkAlgorithm* algorithm, vtkRenderWindow* window, hvr::FrameOptions& options);
+/// context and state where `openGL` says the frame uses it.
+void HvrObserveFrame(vtkAlgorithm* algorithm,
+  vtkRenderWindow* window,
+  bool openGL,
+  hvr::FrameOptions& options);
 
 #endif

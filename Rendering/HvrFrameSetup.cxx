@@ -292,7 +292,8 @@ std::string Factor(const double mv[16], const double p[16], double mvOut[16], do
 }
 } // namespace
 
-bool HvrViewFromRenderer(vtkRenderer* ren,
+bool HvrViewFromCamera(vtkCamera* cam,
+  double aspect,
   int width,
   int height,
   HvrCameraMatrices& m,
@@ -300,10 +301,6 @@ bool HvrViewFromRenderer(vtkRenderer* ren,
   std::string& error)
 {
   error.clear();
-  vtkCamera* cam = ren->GetActiveCamera();
-  // As VTK's OpenGL camera: the projection for the aspect of this renderer's part of the
-  // current tile (the whole viewport unless a large image is rendered in tiles).
-  const double aspect = ren->GetTiledAspectRatio();
   const double* mv = cam->GetModelViewTransformMatrix()->GetData();
   const double* p = cam->GetProjectionTransformMatrix(aspect, -1, 1)->GetData();
   std::copy(mv, mv + 16, m.ModelView);
@@ -349,7 +346,7 @@ bool HvrViewWithDepthRange(const HvrCameraMatrices& m,
 {
   double p[16];
   std::copy(m.Projection, m.Projection + 16, p);
-  // OpenGL's mappings of [n, f] to [-1, 1], in the form HvrViewFromRenderer leaves.
+  // OpenGL's mappings of [n, f] to [-1, 1], in the form HvrViewFromCamera leaves.
   const bool ortho = p[14] == 0;
   p[10] = ortho ? -2.0 / (f - n) : -(f + n) / (f - n);
   p[11] = ortho ? -(f + n) / (f - n) : -2.0 * f * n / (f - n);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+class vtkCamera;
 class vtkRenderer;
 class vtkVolumeProperty;
 
@@ -21,11 +22,12 @@ struct HvrCameraMatrices
   double Projection[16];
 };
 
-/// The view of the renderer's active camera for its tiled viewport of width x height pixels,
+/// The view of a renderer's active camera for its (tiled) viewport of width x height pixels,
 /// from the camera's own matrices as VTK's OpenGL mappers take them:
-/// GetModelViewTransformMatrix() and GetProjectionTransformMatrix(GetTiledAspectRatio(), -1, 1).
-/// So everything VTK's camera puts into its projection is honoured: window centre, parallel
-/// or perspective projection, the tiles of a large screenshot (vtkRenderLargeImage,
+/// GetModelViewTransformMatrix() and GetProjectionTransformMatrix(aspect, -1, 1), `aspect` being
+/// the renderer's tiled aspect ratio (the viewport's width / height when there is no window). So
+/// everything VTK's camera puts into its projection is honoured: window centre, parallel or
+/// perspective projection, the tiles of a large screenshot (vtkRenderLargeImage,
 /// vtkWindowToImageFilter scale, ParaView's SaveScreenshot at another resolution), the
 /// off-axis frustum of screen corners and eye position, stereo eyes, a perspective view
 /// shear, an explicit projection matrix of that kind. A projection that moves or turns the
@@ -34,7 +36,8 @@ struct HvrCameraMatrices
 /// render: a model-view that is not rigid (a ModelTransformMatrix or UserViewTransform that
 /// scales or shears), a skewed or oblique projection (a parallel projection with a view
 /// shear), a degenerate camera or image. `matrices` receives what the view was set from.
-bool HvrViewFromRenderer(vtkRenderer* ren,
+bool HvrViewFromCamera(vtkCamera* camera,
+  double aspect,
   int width,
   int height,
   HvrCameraMatrices& matrices,

@@ -37,6 +37,16 @@ double Now()
 }
 } // namespace
 
+/// Where a frame goes: the viewport it covers, and whether it is drawn there with OpenGL.
+struct vtkHybridUnstructuredVolumeMapper::FrameTarget
+{
+  int Width = 0, Height = 0;         ///< the viewport (this tile of it), pixels
+  int X0 = 0, Y0 = 0;                ///< its lower left corner in the window (the z-buffer's)
+  double Aspect = 1;                 ///< of the camera's projection
+  vtkRenderWindow* Window = nullptr; ///< asked for aborts, the interactive rate; may be null
+  bool OpenGL = false;               ///< drawn into Window (Render) or only kept (RenderImage)
+};
+
 /// What one frame is rendered with (the result of SetUpFrame).
 struct vtkHybridUnstructuredVolumeMapper::FrameSetup
 {
@@ -149,7 +159,7 @@ double vtkHybridUnstructuredVolumeMapper::GetLastImageSampleDistance()
   return this->Internal->Facts.Quality.ImageSampleDistance;
 }
 
-HvrFrameQuality vtkHybridUnstructuredVolumeMapper::ChooseFrameQuality(vtkRenderer* ren,
+HvrFrameQuality vtkHybridUnstructuredVolumeMapper::ChooseFrameQuality(vtkRenderWindow* window,
   bool parallel)
 {
   HvrQualitySettings q;
@@ -161,7 +171,6 @@ HvrFrameQuality vtkHybridUnstructuredVolumeMapper::ChooseFrameQuality(vtkRendere
   q.InteractiveUpdateRate = this->InteractiveUpdateRate;
   q.InteractiveSamplesPerRay = this->InteractiveSamplesPerRay;
   q.InteractiveFrameTime = this->InteractiveFrameTime;
-  vtkRenderWindow* window = ren->GetRenderWindow();
   const double rate = window ? window->GetDesiredUpdateRate() : 0.0;
   return HvrChooseFrameQuality(
     q, rate, this->Internal->LastCost, parallel ? this->Controller : nullptr);
@@ -181,6 +190,45 @@ void vtkHybridUnstructuredVolumeMapper::GetLastImage(vtkFloatArray* out)
 
 void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
+  FrameTarget target;
+  if (ren)
+  {
+    // The renderer's part of the current tile (the whole viewport unless a large image is
+    // rendered in tiles), drawn over with OpenGL.
+    ren->GetTiledSizeAndOrigin(&target.Width, &target.Height, &target.X0, &target.Y0);
+    target.Aspect = ren->GetTiledAspectRatio();
+    target.Window = ren->GetRenderWindow();
+    target.OpenGL = true;
+  }
+  this->RenderTarget(ren, vol, target);
+}
+
+bool vtkHybridUnstructuredVolumeMapper::RenderImage(vtkRenderer* ren,
+  vtkVolume* vol,
+  int width,
+  int height)
+{
+  FrameTarget target;
+  target.Width = width;
+  target.Height = height;
+  target.Aspect = height > 0 ? static_cast<double>(width) / height : 1.0;
+  target.Window = ren ? ren->GetRenderWindow() : nullptr; // asked for aborts only
+  target.OpenGL = false;
+  if (target.Window)
+  {
+    target.Window->SetAbortRender(0); // as vtkRenderWindow::Render does for each frame
+  }
+  if (this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->Update(); // what the renderer's geometry pass does for Render()
+  }
+  return this->RenderTarget(ren, vol, target) && !this->Internal->Result.Aborted;
+}
+
+bool vtkHybridUnstructuredVolumeMapper::RenderTarget(vtkRenderer* ren,
+  vtkVolume* vol,
+  const FrameTarget& target)
+{
   const double tStart = Now();
   // The frame in ParaView's Timer Log (vtkTimerLog), its phases inserted by ReportFrame.
   vtkTimerLogScope frameEvent("Hybrid Volume: frame");
@@ -192,30 +240,35 @@ void vtkHybridUnstructuredVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     // Nothing collective can start without a renderer and a volume (they are the same on
     // every rank when the caller is correct).
     vtkErrorMacro("Render needs a renderer and a volume with a property.");
-    return;
+    return false;
   }
   // In parallel a rank without a usable piece still takes part (with an empty one), so that
   // the others render theirs; the error was reported when the input changed.
   FrameSetup setup;
-  if ((!this->UpdateInput(vol) && !parallel) || !this->SetUpFrame(ren, vol, parallel, setup))
+  if ((!this->UpdateInput(vol) && !parallel) ||
+    !this->SetUpFrame(ren, vol, target, parallel, setup))
   {
-    return;
+    return false;
   }
   // Progress and abort as VTK's unstructured-grid volume mappers do them (HvrFrameObservers).
   // The core asks both on this thread; it reports 1 itself before the image is drawn, which
-  // is left to the end of Render. An abort on any rank stops the frame on every rank.
-  vtkRenderWindow* window = ren->GetRenderWindow();
-  HvrObserveFrame(this, window, setup.Options);
-  HvrReportProgress(this, window, 0.0);
-  if (this->RunFrame(setup, parallel))
+  // is left to the end of the render. An abort on any rank stops the frame on every rank.
+  HvrObserveFrame(this, target.Window, target.OpenGL, setup.Options);
+  HvrReportProgress(this, target.Window, target.OpenGL, 0.0);
+  const bool ran = this->RunFrame(setup, parallel);
+  if (ran)
   {
     // An aborted frame has no image: nothing is drawn, and it is reported as aborted.
     // A reduced image is stretched bilinearly where this rank draws the whole picture; in
     // parallel each rank draws only its tiles, which filtering would blend across.
-    this->DrawImage(ren, setup.Width, setup.Height, !parallel);
+    if (target.OpenGL)
+    {
+      this->DrawImage(ren, setup.Width, setup.Height, !parallel);
+    }
     this->ReportFrame(tStart);
   }
-  HvrReportProgress(this, window, 1.0);
+  HvrReportProgress(this, target.Window, target.OpenGL, 1.0);
+  return ran;
 }
 
 bool vtkHybridUnstructuredVolumeMapper::UpdateInput(vtkVolume* vol)
@@ -235,13 +288,14 @@ bool vtkHybridUnstructuredVolumeMapper::UpdateInput(vtkVolume* vol)
 
 bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
   vtkVolume* vol,
+  const FrameTarget& target,
   bool parallel,
   FrameSetup& s)
 {
   Internals& in = *this->Internal;
-  int x0 = 0, y0 = 0;
-  ren->GetTiledSizeAndOrigin(&s.ViewportWidth, &s.ViewportHeight, &x0, &y0);
-  s.Quality = this->ChooseFrameQuality(ren, parallel); // collective in parallel
+  s.ViewportWidth = target.Width;
+  s.ViewportHeight = target.Height;
+  s.Quality = this->ChooseFrameQuality(target.Window, parallel); // collective in parallel
   s.Width = hvr::ReducedImageSize(s.ViewportWidth, s.Quality.ImageSampleDistance);
   s.Height = hvr::ReducedImageSize(s.ViewportHeight, s.Quality.ImageSampleDistance);
   in.Facts.Quality = s.Quality;
@@ -252,7 +306,8 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
   double range[2];
   const bool hasRange = in.Input.ScalarRange(range);
   const HvrFrameView view = HvrAgreeOnView(this,
-    ren,
+    ren->GetActiveCamera(),
+    target.Aspect,
     s.Width,
     s.Height,
     s.ViewportWidth,
@@ -274,9 +329,15 @@ bool vtkHybridUnstructuredVolumeMapper::SetUpFrame(vtkRenderer* ren,
     this->IntegrationMode == EXACT,
     in.TF);
   this->SetFrameOptions(s);
-  if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 &&
-    HvrDepthLimitFromZBuffer(
-      ren, x0, y0, s.ViewportWidth, s.ViewportHeight, view.ZBufferView, in.DepthLimit))
+  // Opaque geometry is in the z-buffer only where the frame is drawn with OpenGL.
+  if (target.OpenGL && this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0 &&
+    HvrDepthLimitFromZBuffer(ren,
+      target.X0,
+      target.Y0,
+      s.ViewportWidth,
+      s.ViewportHeight,
+      view.ZBufferView,
+      in.DepthLimit))
   {
     s.Options.Sampling.DepthLimit = in.DepthLimit.data();
   }

@@ -109,6 +109,7 @@
 
 class vtkFloatArray;
 class vtkMultiProcessController;
+class vtkRenderWindow;
 struct HvrFrameQuality;
 
 class HYBRIDVOLUMERENDERING_EXPORT vtkHybridUnstructuredVolumeMapper
@@ -462,6 +463,21 @@ public:
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
 
+  /**
+   * Renders `vol` as the renderer's active camera sees it into an image of width x height
+   * pixels without OpenGL: no render window, X server or OpenGL context is needed (batch
+   * jobs on cluster nodes without X; hybrid-render uses it). The camera's projection is taken
+   * for the aspect width / height. Nothing is drawn: the image is kept for GetLastImage()
+   * (premultiplied RGBA floats, row 0 at the bottom, on the collecting rank; compose it over
+   * a background yourself). The frame is a still one (no interactive reduction) and has no
+   * opaque geometry (there is no z-buffer). If the renderer has a render window, its
+   * CheckAbortStatus() is asked between waves of tiles as in Render(); its OpenGL is never
+   * touched. Statistics, progress events and the parallel rules are those of Render()
+   * (collective on the controller). Returns false if no image was made (an error, reported,
+   * or an abort).
+   */
+  bool RenderImage(vtkRenderer* ren, vtkVolume* vol, int width, int height);
+
 protected:
   vtkHybridUnstructuredVolumeMapper();
   ~vtkHybridUnstructuredVolumeMapper() override;
@@ -500,14 +516,21 @@ private:
   // The steps of Render().
   /** Brings the input mesh up to date; false if it cannot be rendered. */
   bool UpdateInput(vtkVolume* vol);
+  struct FrameTarget;
+  /** A frame for `target` (Render's viewport drawn with OpenGL, or RenderImage's image). */
+  bool RenderTarget(vtkRenderer* ren, vtkVolume* vol, const FrameTarget& target);
   struct FrameSetup;
-  bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, bool parallel, FrameSetup& setup);
+  bool SetUpFrame(vtkRenderer* ren,
+    vtkVolume* vol,
+    const FrameTarget& target,
+    bool parallel,
+    FrameSetup& setup);
   /** The frame's options from the mapper's settings. */
   void SetFrameOptions(FrameSetup& setup);
   bool RunFrame(const FrameSetup& setup, bool parallel);
   void DrawImage(vtkRenderer* ren, int width, int height, bool smooth);
   /** Still or interactive, image sample distance, samples (collective in parallel). */
-  HvrFrameQuality ChooseFrameQuality(vtkRenderer* ren, bool parallel);
+  HvrFrameQuality ChooseFrameQuality(vtkRenderWindow* window, bool parallel);
   void ReportFrame(double startSeconds);
 
   struct Internals;

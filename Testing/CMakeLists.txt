@@ -224,6 +224,13 @@ hvr_cli_case(Component.NeedsArray fail "--component needs --array NAME"
   --input "${_in}/vectors.vtu" --component 0 ${_small})
 hvr_cli_case(Component.OtherMapper fail "--component works with --mapper hybrid only"
   --input "${_in}/vectors.vtu" --array vel --component 0 --mapper bunyk ${_small})
+# No X server: the CLI renders without a window (DISPLAY unset), on 1 and 2 ranks.
+add_test(NAME HybridVolume.CLI.NoDisplay
+  COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+    -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DOUT=${_hvr_out}
+    -DBASELINE=${PROJECT_SOURCE_DIR}/Data/Baseline/HybridEnzo-zoom-out.png
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLINoDisplay.cmake")
+set_tests_properties(HybridVolume.CLI.NoDisplay PROPERTIES LABELS cli TIMEOUT 300)
 add_test(NAME HybridVolume.CLI.HelpNoAppendedClaim COMMAND hybrid-render --help)
 set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--input FILE" FAIL_REGULAR_EXPRESSION "appended")
@@ -231,6 +238,13 @@ set_tests_properties(HybridVolume.CLI.HelpNoAppendedClaim PROPERTIES LABELS cli
 # ---- The distributed scheme through MPI (mpiexec -n 1..4; oversubscribed on small machines).
 find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun)
 if (MPIEXEC_EXECUTABLE)
+  add_test(NAME HybridVolume.MPI.NoDisplay.2
+    COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+      -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DOUT=${_hvr_out}
+      -DBASELINE=${PROJECT_SOURCE_DIR}/Data/Baseline/HybridEnzo-zoom-out.png
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=2
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCLINoDisplay.cmake")
+  set_tests_properties(HybridVolume.MPI.NoDisplay.2 PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL ON)
   add_test(NAME HybridVolume.MPI.Meshes
     COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/WriteTestMeshes.py"
       "${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes")
