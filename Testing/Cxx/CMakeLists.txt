@@ -10,7 +10,8 @@ set(_hvr_vtk_tests
   TestThreads
   TestCameraProjections
   TestProgressAndAbort
-  TestInteractiveRendering)
+  TestInteractiveRendering
+  TestRenderImage)
 set(_hvr_test_sources)
 foreach (_t IN LISTS _hvr_vtk_tests)
   list(APPEND _hvr_test_sources ${_t}.cxx)
