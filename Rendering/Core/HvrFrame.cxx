@@ -685,6 +685,7 @@ void Frame::SampleLargeCells()
   }
   SampleStats& s = this->Row.Sampling;
   s.Samples += ss.Samples;
+  this->Row.LargeCellSamples = ss.Samples;
   s.Pieces += ss.Pieces;
   s.Segments += ss.Segments;
   s.Partials += ss.Partials;

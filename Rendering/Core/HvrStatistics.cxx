@@ -50,6 +50,7 @@ RankStatistics FrameStatistics::Totals() const
     t.LargeCells += r.LargeCells;
     t.Sampling.CellsSampled += r.Sampling.CellsSampled;
     t.Sampling.Samples += r.Sampling.Samples;
+    t.LargeCellSamples += r.LargeCellSamples;
     t.Sampling.Pieces += r.Sampling.Pieces;
     t.Sampling.Segments += r.Sampling.Segments;
     t.Sampling.Partials += r.Sampling.Partials;
@@ -107,6 +108,7 @@ nlohmann::ordered_json RankJSON(const RankStatistics& r, size_t rank)
   j["partials_received"] = r.PartialsReceived;
   j["large_cells_sent"] = r.LargeCellsSent;
   j["large_cells_received"] = r.LargeCellsReceived;
+  j["large_cell_samples"] = r.LargeCellSamples;
   j["bytes_sent"] = r.BytesSent;
   j["bytes_received"] = r.BytesReceived;
   j["owned_pixels"] = r.OwnedPixels;

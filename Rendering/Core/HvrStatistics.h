@@ -50,6 +50,9 @@ struct RankStatistics
   AssessStats Cells;              ///< this rank's input cells and what the assessment made of them
   int64_t SmallCells = 0, LargeCells = 0;
   SampleStats Sampling; ///< small and large cells together; PeakSampleBytes is the max
+  /// Of Sampling.Samples, those taken in SampleLargeCells: of the large cells this rank
+  /// received for its tiles (its own large cells that fall in its own tiles included).
+  int64_t LargeCellSamples = 0;
   int64_t PartialsSent = 0, PartialsReceived = 0;
   int64_t LargeCellsSent = 0, LargeCellsReceived = 0;
   int64_t BytesSent = 0, BytesReceived = 0;
@@ -89,8 +92,8 @@ struct FrameStatistics
 /// estimated_error, order, pilot_errors, pilot_share, reused}), depth_range, mode, ranks,
 /// load_imbalance, bytes_sent, threshold (null: none), per_rank [{rank, phases {steps..., total},
 /// busy_seconds, cells {total, small, large, culled}, samples, segments, partials_made,
-/// partials_sent, partials_received, large_cells_sent, large_cells_received, bytes_sent,
-/// bytes_received, owned_pixels}].
+/// partials_sent, partials_received, large_cells_sent, large_cells_received,
+/// large_cell_samples, bytes_sent, bytes_received, owned_pixels}].
 nlohmann::ordered_json StatisticsJSON(const FrameStatistics& stats);
 
 /// Per-rank text table (one column per rank) of the steps and counters, the load imbalance
