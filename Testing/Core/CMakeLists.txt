@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 add_executable(HybridVolumeCoreTests
   TestDistributed.cxx
+  TestHybridBalancing.cxx
   TestAutoSamples.cxx
   TestExact.cxx
   TestExactIntegral.cxx
