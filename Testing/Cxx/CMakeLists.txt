@@ -5,6 +5,7 @@ set(_hvr_vtk_tests
   TestAgreementWithVTK
   TestRegressionImages
   TestOpaqueGeometry
+  TestOpaqueGeometryPerspective
   TestBadInput
   TestVTKIntegratorConventions
   TestThreads
