@@ -321,6 +321,13 @@ if (PVBATCH_EXECUTABLE)
       "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/properties")
   set_tests_properties(HybridVolume.Representation.Properties PROPERTIES LABELS plugin
     PASS_REGULAR_EXPRESSION "TestRepresentationProperties: ok" TIMEOUT 400)
+  # Integration = Exact with an opaque sphere inside a constant block: against the closed form
+  # per pixel and against sampled at 4000 samples per ray (TestExactOpaque.py says why).
+  add_test(NAME HybridVolume.Representation.ExactOpaque
+    COMMAND "${PVBATCH_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestExactOpaque.py"
+      "${_hvr_plugin}" "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/exact-opaque")
+  set_tests_properties(HybridVolume.Representation.ExactOpaque PROPERTIES LABELS plugin
+    PASS_REGULAR_EXPRESSION "TestExactOpaque: ok" FAIL_REGULAR_EXPRESSION "FAIL " TIMEOUT 300)
 endif ()
 # Vector arrays (Magnitude, X, Z of a 3-component array) against the same mesh with the value
 # precomputed as a 1-component array; serial and on 2 ranks.
