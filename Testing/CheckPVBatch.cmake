@@ -3,9 +3,17 @@
 # (max channel difference 2/255: same code and machine, the only slack is rounding in the
 # blend); with N>1 (`mpiexec -n N pvbatch`, IceT compositing the ranks' tiles) every scene
 # must give the serial picture within 3/255 (the issue's bound; measured 1/255) and the
-# baselines within 3/255. Scenes: a mid-zoom view, a zoom-in in object-order mode, pure
+# baselines within 3/255. Scenes: a mid-zoom view, a zoom-in in object-order mode, the same
+# zoom-in in hybrid mode (N>1 only: on one process it is the object-order scene), pure
 # image order (threshold 0), a clip that leaves some ranks without cells, and the mesh as a
 # block of a multiblock dataset.
+# The zoom-in's balance (N>1), from the per-rank counts of the statistics, which do not
+# depend on timing: each rank generates its own block of the mesh, and the zoom-in looks into
+# one or two of them, so object order leaves the samples there (slowest rank / average:
+# measured 2.00 at N=2, 2.60 at N=4), while hybrid (automatic threshold) must classify cells
+# large, send them to other ranks, sample them there, and bring the samples' imbalance to at
+# most 1.4 and at least 0.5 below object order's (measured 1.05 and 1.07). The timed
+# load_imbalance is only checked to be 1 on one process and at least 1 on several.
 # The pictures are compared by their max channel difference (HybridVolumeImageDiff), not
 # vtkRegressionTestImage, whose error cannot bound every channel (see HybridVolumeImageDiff.cxx).
 # -DPVBATCH -DMPIEXEC -DEXAMPLE -DPLUGIN -DDIFF -DOUT -DBASELINES -DN
@@ -18,10 +26,44 @@ set(common --plugin "${PLUGIN}" --cells 60000 --size 240 200 --samples 256 --thr
 set(scenes
   "mid-zoom,--camera,mid-zoom"
   "zoom-in-oo,--camera,zoom-in,--mode,object-order,--tf,dense"
+  "zoom-in-hybrid,--camera,zoom-in,--tf,dense"
   "image-order,--camera,zoom-out,--threshold,0"
   "clipped,--camera,mid-zoom,--clip-x,0.3,--tf,most-dense"
   "multiblock,--camera,mid-zoom,--group")
 set(baselined mid-zoom zoom-in-oo)
+
+# Slowest rank's samples over the average, times 1000 (CMake's math is integer), into var.
+function(samples_imbalance stats var)
+  string(JSON n LENGTH "${stats}" hybrid per_rank)
+  set(sum 0)
+  set(worst 0)
+  math(EXPR last "${n} - 1")
+  foreach (r RANGE ${last})
+    string(JSON s GET "${stats}" hybrid per_rank ${r} samples)
+    math(EXPR sum "${sum} + ${s}")
+    if (s GREATER worst)
+      set(worst ${s})
+    endif ()
+  endforeach ()
+  if (sum EQUAL 0)
+    set(${var} 1000 PARENT_SCOPE)
+  else ()
+    math(EXPR milli "${worst} * ${n} * 1000 / ${sum}")
+    set(${var} ${milli} PARENT_SCOPE)
+  endif ()
+endfunction()
+
+# Sum over the ranks of a per_rank member (a path of keys) into var.
+function(rank_sum stats var)
+  string(JSON n LENGTH "${stats}" hybrid per_rank)
+  set(sum 0)
+  math(EXPR last "${n} - 1")
+  foreach (r RANGE ${last})
+    string(JSON v GET "${stats}" hybrid per_rank ${r} ${ARGN})
+    math(EXPR sum "${sum} + ${v}")
+  endforeach ()
+  set(${var} ${sum} PARENT_SCOPE)
+endfunction()
 
 function(diff a b tol what)
   execute_process(COMMAND "${DIFF}" "${a}" "${b}" ${tol}
@@ -37,6 +79,9 @@ foreach (scene IN LISTS scenes)
   string(REPLACE "," ";" parts "${scene}")
   list(GET parts 0 name)
   list(REMOVE_AT parts 0)
+  if (name STREQUAL "zoom-in-hybrid" AND N EQUAL 1)
+    continue ()
+  endif ()
   set(png "${OUT}/${name}-${N}.png")
   set(json "${OUT}/${name}-${N}.json")
   file(REMOVE "${png}" "${json}")
@@ -58,8 +103,33 @@ foreach (scene IN LISTS scenes)
     message(SEND_ERROR "${name}: statistics report ${ranks} ranks, expected ${N} (${err})")
   endif ()
   string(JSON li ERROR_VARIABLE err GET "${stats}" hybrid load_imbalance)
-  if (err OR li LESS 1)
-    message(SEND_ERROR "${name}: load imbalance ${li} (${err})")
+  if (err OR li LESS 1 OR (N EQUAL 1 AND NOT li EQUAL 1))
+    message(SEND_ERROR "${name}: load imbalance ${li} on ${N} rank(s) (${err})")
+  endif ()
+  if (name STREQUAL "zoom-in-oo" AND NOT N EQUAL 1)
+    rank_sum("${stats}" large cells large)
+    samples_imbalance("${stats}" oo_imbalance)
+    message(STATUS "${name}: samples imbalance ${oo_imbalance}/1000, ${large} large cells")
+    if (NOT large EQUAL 0)
+      message(SEND_ERROR "${name}: object order classified ${large} cells large")
+    endif ()
+  elseif (name STREQUAL "zoom-in-hybrid")
+    rank_sum("${stats}" large cells large)
+    rank_sum("${stats}" received large_cells_received)
+    rank_sum("${stats}" large_samples large_cell_samples)
+    samples_imbalance("${stats}" hy_imbalance)
+    message(STATUS "${name}: samples imbalance ${hy_imbalance}/1000 (object order "
+      "${oo_imbalance}/1000), ${large} large cells, ${received} received by other ranks, "
+      "${large_samples} samples taken of received large cells")
+    if (NOT large GREATER 0 OR NOT received GREATER 0 OR NOT large_samples GREATER 0)
+      message(SEND_ERROR "${name}: no large cells moved (${large} large, ${received} received, "
+        "${large_samples} samples of them)")
+    endif ()
+    math(EXPR bound "${oo_imbalance} - 500")
+    if (NOT DEFINED oo_imbalance OR hy_imbalance GREATER 1400 OR hy_imbalance GREATER bound)
+      message(SEND_ERROR "${name}: samples imbalance ${hy_imbalance}/1000, expected at most "
+        "1400 and at most object order's (${oo_imbalance}) - 500")
+    endif ()
   endif ()
   if (N EQUAL 1)
     list(FIND baselined ${name} b)
@@ -67,10 +137,15 @@ foreach (scene IN LISTS scenes)
       diff("${BASELINES}/HybridPVBatch-${name}.png" "${png}" 2 "${name}, serial vs baseline")
     endif ()
   else ()
-    diff("${OUT}/${name}-1.png" "${png}" 3 "${name}, ${N} ranks vs serial")
-    list(FIND baselined ${name} b)
+    # The hybrid zoom-in's serial picture is the object-order one (one process: no mode).
+    set(serial ${name})
+    if (name STREQUAL "zoom-in-hybrid")
+      set(serial zoom-in-oo)
+    endif ()
+    diff("${OUT}/${serial}-1.png" "${png}" 3 "${name}, ${N} ranks vs serial")
+    list(FIND baselined ${serial} b)
     if (NOT b EQUAL -1)
-      diff("${BASELINES}/HybridPVBatch-${name}.png" "${png}" 3 "${name}, ${N} ranks vs baseline")
+      diff("${BASELINES}/HybridPVBatch-${serial}.png" "${png}" 3 "${name}, ${N} ranks vs baseline")
     endif ()
   endif ()
 endforeach ()
