@@ -97,6 +97,7 @@ void RasterizeCellExactReference(const View& view,
       ortho ? detail::ParallelBound(t.N[f], t.D[f]) : detail::PerspectiveBound(t.N[f], t.D[f]);
   }
   const double zBegin = ds.Begin, zEnd = ds.Begin + ds.Step * ds.Count;
+  const double r = detail::CellRadius(t);
   for (int py = cell.Y0; py <= cell.Y1; ++py)
   {
     const double b = tile.RayB[py];
@@ -124,7 +125,9 @@ void RasterizeCellExactReference(const View& view,
         }
         else
         {
-          meets = v > 0;
+          meets = detail::GrazesFace(t, f, r, ortho, a, b, v)
+            ? detail::RayInsideFaceExactly(t, f, ortho, a, b)
+            : v > 0;
         }
       }
       if (!meets || !(lo < hi))

@@ -15,7 +15,10 @@
 // bounds as affine functions of the pixel (in 1/z for perspective, in z for parallel
 // projection: the divisions move to the cell's set-up) and is the one the sampler runs.
 // In exact integration mode (RasterizeCellExactReference, and RasterizeCellExact, its SIMD
-// twin) a segment is instead the ray's interval of depth inside the cell, not a run of samples.
+// twin) a segment is instead the ray's interval of depth inside the cell, not a run of samples;
+// a ray lying in a face's plane (parallel projection along a face, a face plane through the
+// eye) is given to one of the face's two cells by the same exact predicates and perturbation
+// (detail::GrazesFace).
 #ifndef HvrRasterize_h
 #define HvrRasterize_h
 

@@ -207,6 +207,40 @@ inline AffineBound ParallelBound(const double n[3], double rhs)
   return { -n[0] * inv, -n[1] * inv, rhs * inv, n[2] > 0 ? -1 : 1 };
 }
 
+// The largest absolute view coordinate of the cell's vertices (the radius Delta is proven for).
+inline double CellRadius(const TetSetup& t)
+{
+  double r = 0;
+  for (const auto& v : t.V)
+  {
+    r = std::max(r, std::max(std::fabs(v[0]), std::max(std::fabs(v[1]), std::fabs(v[2]))));
+  }
+  return r;
+}
+
+// The exact integration's test of a face whose plane contains the rays' direction (Kind 0:
+// parallel to the rays in parallel projection, through the eye in perspective): the ray is on
+// the face's inner side iff v = Ca a + Cb b + C1 > 0, the plane function at the ray's point
+// P = (a, b, z) (parallel; any z) or (a, b, 1) (perspective). Within its rounding (Delta, for
+// points within the cell's radius r, scaled by |P| / r beyond) the sign is decided exactly,
+// with the sampled mode's symbolic perturbation (HvrPredicates.h), so that a ray lying in a
+// face shared by two cells (the faces of an axis-aligned mesh seen along an axis, a face
+// plane through the eye) is taken by exactly one of them; by the sign of v alone, it was
+// taken by neither, a hole along every such face.
+inline bool GrazesFace(const TetSetup& t, int f, double r, bool ortho, double a, double b, double v)
+{
+  const double R = std::max(std::max(std::fabs(a), std::fabs(b)), ortho ? 0.0 : 1.0);
+  return std::fabs(v) <= t.Delta[f] * std::max(1.0, R / r);
+}
+
+inline bool RayInsideFaceExactly(const TetSetup& t, int f, bool ortho, double a, double b)
+{
+  const double* v0 = t.V[geometry::FaceVerts[f][0]];
+  const double p[3] = { a, b, ortho ? v0[2] : 1.0 };
+  return Orient3DPerturbed(v0, t.V[geometry::FaceVerts[f][1]], t.V[geometry::FaceVerts[f][2]], p) >
+    0;
+}
+
 // The sure (plane function > +Delta) and possible (> -Delta) bounds of the four faces.
 inline void FaceBounds(const TetSetup& t, bool ortho, AffineBound sure[4], AffineBound maybe[4])
 {

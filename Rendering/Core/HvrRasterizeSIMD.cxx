@@ -389,6 +389,7 @@ struct ExactCell
   AffineBound Face[4];
   bool Ortho;
   double ZBegin, ZEnd;
+  double Radius; // detail::CellRadius
 };
 
 // The scalar at the entry depth zIn and its change per unit of view depth, as
@@ -482,7 +483,28 @@ HWY_INLINE void RasterizeExactLanes(D d,
     }
     else
     {
-      meets = hn::And(meets, hn::Gt(v, zero));
+      // As detail::GrazesFace: within the rounding of v, the exact test lane by lane.
+      auto inside = hn::Gt(v, zero);
+      const auto R =
+        hn::Max(hn::Max(hn::Abs(a), hn::Set(d, std::fabs(b))), hn::Set(d, c.Ortho ? 0.0 : 1.0));
+      const auto bound =
+        hn::Mul(hn::Set(d, t.Delta[f]), hn::Max(one, hn::Div(R, hn::Set(d, c.Radius))));
+      const uint64_t graze = MaskBits(d, hn::And(meets, hn::Le(hn::Abs(v), bound)));
+      if (graze)
+      {
+        HWY_ALIGN double av[LaneStore::MaxLanes], in[LaneStore::MaxLanes];
+        hn::Store(a, d, av);
+        hn::Store(hn::IfThenElseZero(inside, one), d, in);
+        for (size_t l = 0; l < hn::Lanes(d); ++l)
+        {
+          if (graze >> l & 1)
+          {
+            in[l] = detail::RayInsideFaceExactly(t, f, c.Ortho, av[l], b) ? 1.0 : 0.0;
+          }
+        }
+        inside = hn::Gt(hn::Load(d, in), zero);
+      }
+      meets = hn::And(meets, inside);
     }
   }
   meets = hn::And(meets, hn::Lt(lo, hi));
@@ -550,6 +572,7 @@ void RasterizeCellExactSIMD(const View& view,
   }
   c.ZBegin = ds.Begin;
   c.ZEnd = ds.Begin + ds.Step * ds.Count;
+  c.Radius = detail::CellRadius(t);
   LaneStore s;
   for (int py = cell.Y0; py <= cell.Y1; ++py)
   {
