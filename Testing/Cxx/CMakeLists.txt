@@ -2,6 +2,7 @@
 # there is no display, see scripts/test.sh). Each TestX.cxx exposes int TestX(int, char*[]).
 set(_hvr_vtk_tests
   TestMapperBlockAccuracy
+  TestCellTypesThroughTheMapper
   TestAgreementWithVTK
   TestRegressionImages
   TestOpaqueGeometry
@@ -17,7 +18,9 @@ foreach (_t IN LISTS _hvr_vtk_tests)
 endforeach ()
 create_test_sourcelist(_hvr_driver HybridVolumeRenderTests.cxx ${_hvr_test_sources})
 add_executable(HybridVolumeRenderTests ${_hvr_driver} HvrVTKTestUtilities.cxx)
-target_include_directories(HybridVolumeRenderTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+# HvrCellBlocks.h: meshes and exact answers shared with the core's tests.
+target_include_directories(HybridVolumeRenderTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Common")
 target_link_libraries(HybridVolumeRenderTests PRIVATE
   HybridVolume::Rendering HybridVolume::Filters HybridVolume::Core HybridVolumePresets
   VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
