@@ -431,12 +431,14 @@ std::string Format(const char* fmt, double v)
 } // namespace
 
 // Tolerances (premultiplied float image, per channel of every pixel): exact mode 2e-6 (float
-// segment depths and scalars; the core's measurements, Testing/Core/TestCellTypes.cxx); sampled
-// mode in the aligned view 2e-6: every ray's box lengths are whole numbers of samples (the
-// blocks meet at a third and two thirds of the sampling with the copy drawn, at its middle
-// without: S = 240), so the sum is Beer-Lambert, and for the linear field the midpoint rule
-// whose O(dz^2) error is below 4e-7 at S = 256; sampled mode in the oblique view: 2e-6 plus
-// one sample's optical depth per block crossed.
+// segment depths and scalars, as in the core test Testing/Core/TestCellTypes.cxx; measured
+// here at most 3.1e-7 against Beer-Lambert and 3.0e-7 against the linear closed form);
+// sampled mode in the aligned view 2e-6: with S = 240 every ray's box lengths are whole
+// numbers of samples (the blocks meet at the middle of the sampling, and at a third and two
+// thirds with the unflagged copy drawn), so the sum is Beer-Lambert (measured 1.1e-7); for the
+// linear field at S = 256 the midpoint rule's O(dz^2) error, 3.5e-7 by the core's convergence
+// measurements (measured 4.3e-7 with the float rounding); sampled mode in the oblique view
+// 2e-6 plus one sample's optical depth per block crossed (measured at most 0.85 of that).
 int TestCellTypesThroughTheMapper(int argc, char* argv[])
 {
   hvrtest::TestArgs args(argc, argv);
