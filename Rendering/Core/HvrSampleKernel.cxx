@@ -70,8 +70,11 @@ HWY_INLINE void Shade(D d,
   float* HWY_RESTRICT nl)
 {
   const hn::RebindToSigned<D> di;
+  // (s P - lo P) fused: s P is exact, so this is the rounding of Coordinate's two steps.
   auto x = hn::Mul(
-    hn::Sub(hn::LoadU(d, sv), hn::Set(d, tf.CoordinateOffset())), hn::Set(d, tf.CoordinateScale()));
+    hn::MulSub(
+      hn::LoadU(d, sv), hn::Set(d, tf.CoordinatePreScale()), hn::Set(d, tf.CoordinateOffset())),
+    hn::Set(d, tf.CoordinateScale()));
   x = hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, static_cast<float>(tf.LastEntry())));
   auto i = hn::ConvertTo(di, x); // truncation, as static_cast<int>
   i = hn::Min(i, hn::Set(di, tf.LastEntry() - 1));

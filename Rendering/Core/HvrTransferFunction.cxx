@@ -6,6 +6,13 @@
 
 namespace hvr
 {
+namespace
+{
+// The largest attenuation per unit length of a table: float's largest value over 2^10, so
+// that interpolating between entries (e0 + f (e1 - e0)) and a length of up to 2^10 per
+// sample stay finite. A slab of 10^-30 of a world unit is still opaque at it.
+constexpr double MaxAttenuation = std::numeric_limits<float>::max() / 1024.0;
+} // namespace
 
 bool TransferFunction::Set(double lo,
   double hi,
@@ -29,12 +36,28 @@ bool TransferFunction::Set(double lo,
   }
   if (!(hi > lo))
   {
-    hi = lo + 1.0; // constant field: every scalar maps to entry 0
+    hi = lo + std::max(1.0, std::fabs(lo) * 1e-6); // constant field: everything maps to entry 0
+  }
+  // The coordinate's pre-scale P (Coordinate): 1, or a power of two (a normal float) that
+  // brings the width near 1 when an end or the width is beyond 2^+-100.
+  const double width = hi - lo;
+  const double big = std::ldexp(1.0, 100), small = std::ldexp(1.0, -100);
+  const double P = std::fabs(lo) < big && std::fabs(hi) < big && width > small && width < big
+    ? 1.0
+    : std::ldexp(1.0, std::min(std::max(-std::ilogb(width), -126), 126));
+  const double scale = (n - 1) / (width * P);
+  const float most = std::numeric_limits<float>::max();
+  if (!(std::fabs(lo) <= most && std::fabs(hi) <= most && std::fabs(lo * P) <= most &&
+        scale >= std::numeric_limits<float>::min() && scale <= most))
+  {
+    return false; // an end beyond float's range (the scalars are floats), or a width it cannot
+                  // scale
   }
   this->Lo = lo;
   this->Hi = hi;
-  this->LoF = static_cast<float>(lo);
-  this->ScaleF = static_cast<float>((n - 1) / (hi - lo));
+  this->PreScaleF = static_cast<float>(P);
+  this->LoF = static_cast<float>(lo * P);
+  this->ScaleF = static_cast<float>(scale);
   this->Last = static_cast<int>(n - 1);
   this->LastF = static_cast<float>(n - 1);
   this->Entries.resize(4 * n);
@@ -48,7 +71,7 @@ bool TransferFunction::Set(double lo,
     }
     float a = opacity[i];
     a = std::isfinite(a) ? std::min(std::max(a, 0.f), 1.f) : 0.f;
-    this->Tau[i] = static_cast<float>(a / unitDistance);
+    this->Tau[i] = static_cast<float>(std::min<double>(a / unitDistance, MaxAttenuation));
     this->Entries[4 * i + 3] = this->Tau[i];
   }
   for (int c = 0; c < 4; ++c)

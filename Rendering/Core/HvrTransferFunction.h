@@ -18,8 +18,12 @@ class TransferFunction
 {
 public:
   /// Build from tables sampled at n equidistant scalars over [lo, hi] (n >= 2): rgb is
-  /// 3n values in [0,1], opacity n values (clamped to [0, 1]), unitDistance > 0.
-  /// Returns false for invalid arguments (the function then maps everything to nothing).
+  /// 3n values in [0,1], opacity n values (clamped to [0, 1]), unitDistance > 0. Any range
+  /// within float's (the scalars are floats), of any width it can scale, is mapped (see
+  /// Coordinate): [-3.4e38, 3.4e38] is, [0, 1e300] is not. The attenuation a / unitDistance
+  /// is kept below float's largest value (opaque, never infinite: inf - inf would be NaN in
+  /// the interpolation). Returns false for invalid arguments (the function then maps
+  /// everything to nothing, Size() is 0, and a frame refuses it).
   bool Set(double lo,
     double hi,
     const std::vector<float>& rgb,
@@ -30,11 +34,16 @@ public:
   double RangeMin() const { return this->Lo; }
   double RangeMax() const { return this->Hi; }
 
-  /// Continuous table coordinate of a scalar, clamped to [0, n-1].
+  /// Continuous table coordinate of a scalar, clamped to [0, n-1]; NaN maps to 0.
+  /// In float, x = (s P - lo P) (n - 1) / ((hi - lo) P) with P a power of two: 1 for ranges
+  /// whose ends and width lie within 2^-100 .. 2^100 (x = (s - lo) (n-1) / (hi - lo), as
+  /// always), else 2^-e for a width of 2^e (within float's normal powers of two), so that
+  /// neither s - lo (up to twice float's largest value) nor the scale of a very narrow range
+  /// overflows: the rounding is the same (s P is exact), only the overflow is gone.
   float Coordinate(float s) const
   {
-    float x = (s - this->LoF) * this->ScaleF;
-    x = x < 0.f ? 0.f : x;
+    float x = (s * this->PreScaleF - this->LoF) * this->ScaleF;
+    x = x > 0.f ? x : 0.f;
     return x > this->LastF ? this->LastF : x;
   }
 
@@ -60,8 +69,8 @@ public:
   bool AnyVisibleCoordinates(float x0, float x1) const;
 
   /// @name The table as the SIMD kernels read it: entry i holds (r, g, b, tau) at
-  /// EntryData()[4 i ...]; Coordinate(s) = clamp((s - CoordinateOffset()) * CoordinateScale(),
-  /// 0, LastEntry()).
+  /// EntryData()[4 i ...]; Coordinate(s) = clamp((s * CoordinatePreScale() -
+  /// CoordinateOffset()) * CoordinateScale(), 0, LastEntry()).
   ///@{
   const float* EntryData() const { return this->Entries.data(); }
   /// Channel c (0..3: r, g, b, tau) of every entry, contiguous, followed by ChannelPadding
@@ -71,6 +80,7 @@ public:
   /// Channel c of entry i and its step to entry i + 1, (v_i, v_i+1 - v_i), as float pairs at
   /// PairData(c)[2 i ...] (one 64-bit load gives both ends of an interpolation).
   const float* PairData(int c) const { return this->Pairs[c].data(); }
+  float CoordinatePreScale() const { return this->PreScaleF; }
   float CoordinateOffset() const { return this->LoF; }
   float CoordinateScale() const { return this->ScaleF; }
   int LastEntry() const { return this->Last; }
@@ -159,7 +169,7 @@ private:
   }
   void SetModelTables();
   double Lo = 0, Hi = 1;
-  float LoF = 0, ScaleF = 1, LastF = 1;
+  float PreScaleF = 1, LoF = 0, ScaleF = 1, LastF = 1; // LoF = lo P, ScaleF = (n-1) / ((hi-lo) P)
   int Last = 1;
   std::vector<float> Entries; // r, g, b, tau per entry
   std::vector<float> Channels[4];
