@@ -15,15 +15,20 @@ int64_t CompositePixel(Partial* begin, Partial* end, float acc[4])
   int64_t overlaps = 0;
   float last = 0;
   bool any = false;
+  double sum[4] = { acc[0], acc[1], acc[2], acc[3] };
   for (Partial* p = begin; p != end; ++p)
   {
     if (any && p->ZStart < last - PartialDepthTolerance)
     {
       ++overlaps;
     }
-    CompositeBehind(acc, *p);
+    CompositeBehind(sum, *p);
     last = std::max(last, p->ZEnd);
     any = true;
+  }
+  for (int c = 0; c < 4; ++c)
+  {
+    acc[c] = static_cast<float>(sum[c]);
   }
   return overlaps;
 }

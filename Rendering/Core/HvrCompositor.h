@@ -25,7 +25,7 @@ void CompositePartials(PartialImage& in,
   std::vector<float>& rgba,
   CompositeStats& stats);
 
-/// Sorts a pixel's partials by ZStart and composites them into acc (front to back).
+/// Sorts a pixel's partials by ZStart and composites them into acc (front to back, in double).
 /// Returns the number of partials that overlap one in front of them by more than
 /// PartialDepthTolerance.
 int64_t CompositePixel(Partial* begin, Partial* end, float acc[4]);

@@ -18,8 +18,8 @@ void ContinueOrOpen(RayState& ray, float zIn, std::vector<Partial>& closed)
   if (!(ray.HasOpen && std::fabs(zIn - ray.ZLast) <= tolerance))
   {
     CloseRay(ray, closed);
-    ray.Open = Partial();
-    ray.OpenT = 1.f;
+    ray.R = ray.G = ray.B = ray.A = 0;
+    ray.T = 1;
     ray.ZFirst = zIn;
     ray.HasOpen = true;
   }
@@ -45,11 +45,12 @@ int64_t IntegrateRay(const TransferFunction& tf,
       front = ray.Front;
       stopT = stop > 1.f ? -1.0 : (front >= stop ? 2.0 : 1.0 - (stop - front) / (1.0 - front));
     }
-    // The open partial's transmittance from the float that holds it better: 1 - A while
-    // T >= 1/2 (1 - T is exact there, and A keeps a small opacity that float(T) rounds to 1),
-    // else OpenT (where 1 - A would lose T's low bits).
-    double T = ray.OpenT >= 0.5f ? 1.0 - static_cast<double>(ray.Open.A) : ray.OpenT;
-    double R = ray.Open.R, G = ray.Open.G, B = ray.Open.B;
+    // The open partial's transmittance from the value that holds it better: 1 - A while
+    // T >= 1/2 (A keeps a small opacity that T, near 1, rounds away), else T (where 1 - A
+    // would lose T's low bits). Both are carried, and the colour, in double from segment to
+    // segment (in float, 10^5 pieces of alpha 1e-8 behind an opacity of 1/2 added nothing).
+    double T = ray.T >= 0.5 ? 1.0 - ray.A : ray.T;
+    double R = ray.R, G = ray.G, B = ray.B, A = ray.A;
     // The pieces between the breakpoints the scalar crosses, in the ray's order.
     const double z0 = s.ZIn, z1 = s.ZOut, s0 = s.Value, ds = s.Slope;
     const double sEnd = s0 + ds * (z1 - z0);
@@ -84,6 +85,7 @@ int64_t IntegrateRay(const TransferFunction& tf,
         R += T * (w.Opacity * va[0] + w.Back * (vb[0] - va[0]));
         G += T * (w.Opacity * va[1] + w.Back * (vb[1] - va[1]));
         B += T * (w.Opacity * va[2] + w.Back * (vb[2] - va[2]));
+        A += T * w.Opacity;
         T *= w.Transmittance;
         ++pieces;
       }
@@ -101,11 +103,11 @@ int64_t IntegrateRay(const TransferFunction& tf,
       k += step;
       tf.ModelValue(k, sa, va);
     }
-    ray.Open.R = static_cast<float>(R);
-    ray.Open.G = static_cast<float>(G);
-    ray.Open.B = static_cast<float>(B);
-    ray.OpenT = static_cast<float>(T);
-    ray.Open.A = static_cast<float>(1.0 - T);
+    ray.R = R;
+    ray.G = G;
+    ray.B = B;
+    ray.A = A;
+    ray.T = T;
     ray.ZLast = ray.Done ? static_cast<float>(za) : s.ZOut;
   }
   return pieces;

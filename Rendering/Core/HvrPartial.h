@@ -35,10 +35,12 @@ static_assert(sizeof(Partial) == 24, "a partial composite is 24 bytes");
 /// slab (1 / S >= 1e-6 for S <= 10^6) and above the rounding of neighbouring faces.
 constexpr float PartialDepthTolerance = 4.f / 16777216.f;
 
-/// acc (in front) <- acc over p (behind): eq. 3 one step at a time.
-inline void CompositeBehind(float acc[4], const Partial& p)
+/// acc (in front) <- acc over p (behind): eq. 3 one step at a time (the compositor keeps acc
+/// in double: a float opacity of 1/2 cannot take a partial's share below 3e-8).
+template<class Real>
+inline void CompositeBehind(Real acc[4], const Partial& p)
 {
-  const float t = 1.f - acc[3];
+  const Real t = 1 - acc[3];
   acc[0] += t * p.R;
   acc[1] += t * p.G;
   acc[2] += t * p.B;

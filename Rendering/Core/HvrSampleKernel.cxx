@@ -25,26 +25,26 @@ inline void ContinueOrOpen(RayState& ray, int32_t first, std::vector<Partial>& c
   if (!(ray.HasOpen && first == ray.Last + 1))
   {
     CloseRay(ray, closed);
-    ray.Open = Partial();
+    ray.R = ray.G = ray.B = ray.A = 0;
+    ray.T = 1;
     ray.First = first;
-    ray.OpenT = 1.f;
     ray.HasOpen = true;
   }
 }
 
-// The open partial's transmittance at which the ray's opacity reaches `stop`:
-// front + (1 - front)(1 - T) >= stop  <=>  T <= 1 - (stop - front) / (1 - front).
-inline float StopTransmittance(float stop, float front)
+// The open partial's opacity at which the ray's reaches `stop`:
+// front + (1 - front) A >= stop  <=>  A >= (stop - front) / (1 - front).
+inline double StopOpacity(float stop, double front)
 {
   if (stop > 1.f)
   {
-    return -1.f; // never
+    return 2; // never
   }
   if (front >= stop)
   {
-    return std::numeric_limits<float>::infinity(); // at the first sample
+    return -std::numeric_limits<double>::infinity(); // at the first sample
   }
-  return 1.f - (stop - front) / (1.f - front);
+  return (stop - front) / (1 - front);
 }
 } // namespace
 } // namespace hvr
@@ -141,6 +141,23 @@ HWY_INLINE void Shade(D d,
   hn::StoreU(lerp(1), d, g);
   hn::StoreU(lerp(2), d, b);
   hn::StoreU(hn::Mul(hn::Neg(lerp(3)), hn::Set(d, length)), d, nl);
+}
+
+// expm1(P) for log transmittances P <= 0 (prefix sums of -tau L). A vector of optical depth
+// below 2^-7 (the faint samples of most rays) by the series P + P^2 (1/2 + P/6) (the dropped
+// P^4/24 is below 2e-8 of P), else by exp(P) - 1 (whose absolute error, 6e-8, is then below
+// 1e-5 of the vector's opacity). Highway's Expm1 made a frame 13% slower than this (Enzo 1M,
+// 1024^2, 512 samples); the series is cheaper than exp.
+template<class D>
+HWY_INLINE hn::Vec<D> Expm1OfDepth(D d, hn::Vec<D> P)
+{
+  constexpr float Faint = -1.f / 128;
+  if (hn::AllTrue(d, hn::Gt(P, hn::Set(d, Faint))))
+  {
+    const auto h = hn::MulAdd(P, hn::Set(d, 1.f / 6), hn::Set(d, 0.5f));
+    return hn::MulAdd(hn::Mul(P, P), h, P);
+  }
+  return hn::Sub(hn::Exp(d, P), hn::Set(d, 1.f));
 }
 
 // Inclusive prefix sums of the lanes (Hillis-Steele: log2(lanes) shifted adds).
@@ -245,9 +262,12 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
     {
       Shade(d, tf, ray.Length, sv + q, r + q, g + q, b + q, nl + q);
     }
-    // 3. Front to back, a run of contiguous pieces (one partial) at a time: the partial's
-    // transmittance after each sample is T exp(prefix sum of -tau L), a sample's weight the
-    // transmittance it removes; lanes past the run add nothing (their -tau L is zero).
+    // 3. Front to back, a run of contiguous pieces (one partial) at a time. Within a vector,
+    // the opacity of its samples 0 .. l by themselves is E_l = -expm1(prefix sum of -tau L)
+    // (exact however faint: 1 - exp would round it to 0 below 6e-8), the partial's opacity
+    // after sample l is A + (1 - A) E_l and a sample's weight the opacity it adds; A (double)
+    // takes the vector's share at its end. Lanes past the run add nothing (their -tau L is
+    // zero). M holds expm1 = -E.
     int32_t p = 0;
     while (p < np && !ray.Done)
     {
@@ -264,18 +284,20 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
         ++q;
       }
       const int32_t a = pieces[p].At, end = pieces[q - 1].At + pieces[q - 1].Count;
-      const float stopT = StopTransmittance(stop, ray.Front);
-      float T = ray.OpenT;
+      const auto stopA = hn::Set(d, static_cast<float>(StopOpacity(stop, ray.Front)));
+      double A = ray.A;
       auto sumR = hn::Zero(d), sumG = hn::Zero(d), sumB = hn::Zero(d);
       int32_t last = end - 1; // window position of the last sample taken
       for (int32_t j = a; j < end; j += lanes)
       {
         const auto valid = hn::FirstN(d, static_cast<size_t>(end - j));
         const auto x = hn::IfThenElseZero(valid, hn::LoadU(d, nl + j));
-        const auto t = hn::Mul(hn::Set(d, T), hn::Exp(d, scan.Inclusive(x)));
-        auto w = hn::Sub(scan.Previous(d, t, T), t);
-        hn::Store(t, d, tr);
-        const auto stopping = hn::And(valid, hn::Le(t, hn::Set(d, stopT)));
+        const auto M = Expm1OfDepth(d, scan.Inclusive(x));
+        const float t = static_cast<float>(1.0 - A); // the partial's transmittance so far
+        auto w = hn::Mul(hn::Set(d, -t), hn::Sub(M, scan.Previous(d, M, 0.f)));
+        hn::Store(M, d, tr);
+        const auto opacity = hn::NegMulAdd(hn::Set(d, t), M, hn::Set(d, static_cast<float>(A)));
+        const auto stopping = hn::And(valid, hn::Ge(opacity, stopA));
         int32_t lastLane = end - j < lanes ? end - j - 1 : lanes - 1;
         if (!hn::AllFalse(d, stopping))
         {
@@ -287,18 +309,17 @@ int64_t SampleRaySIMD(const TransferFunction& tf,
         sumR = hn::MulAdd(hn::IfThenElseZero(valid, hn::LoadU(d, r + j)), w, sumR);
         sumG = hn::MulAdd(hn::IfThenElseZero(valid, hn::LoadU(d, g + j)), w, sumG);
         sumB = hn::MulAdd(hn::IfThenElseZero(valid, hn::LoadU(d, b + j)), w, sumB);
-        T = tr[lastLane];
+        A -= static_cast<double>(t) * tr[lastLane];
         if (ray.Done)
         {
           last = j + lastLane;
           break;
         }
       }
-      ray.Open.R += hn::GetLane(hn::SumOfLanes(d, sumR));
-      ray.Open.G += hn::GetLane(hn::SumOfLanes(d, sumG));
-      ray.Open.B += hn::GetLane(hn::SumOfLanes(d, sumB));
-      ray.OpenT = T;
-      ray.Open.A = 1.f - T;
+      ray.R += hn::GetLane(hn::SumOfLanes(d, sumR));
+      ray.G += hn::GetLane(hn::SumOfLanes(d, sumG));
+      ray.B += hn::GetLane(hn::SumOfLanes(d, sumB));
+      ray.A = A;
       // The sample the run ended on.
       int32_t k = p;
       while (k + 1 < q && pieces[k + 1].At <= last)
@@ -346,7 +367,12 @@ void CloseRay(RayState& ray, std::vector<Partial>& closed)
 {
   if (ray.HasOpen)
   {
-    if (ray.Open.A > 0.f)
+    Partial p;
+    p.R = static_cast<float>(ray.R);
+    p.G = static_cast<float>(ray.G);
+    p.B = static_cast<float>(ray.B);
+    p.A = static_cast<float>(std::min(ray.A, 1.0));
+    if (p.A > 0.f)
     {
       if (ray.Exact)
       {
@@ -354,16 +380,16 @@ void CloseRay(RayState& ray, std::vector<Partial>& closed)
           return static_cast<float>(
             std::min(std::max((z - ray.DepthBegin) * ray.DepthScale, 0.0), 1.0));
         };
-        ray.Open.ZStart = t(ray.ZFirst);
-        ray.Open.ZEnd = t(ray.ZLast);
+        p.ZStart = t(ray.ZFirst);
+        p.ZEnd = t(ray.ZLast);
       }
       else
       {
-        ray.Open.ZStart = static_cast<float>(static_cast<double>(ray.First) / ray.Samples);
-        ray.Open.ZEnd = static_cast<float>(static_cast<double>(ray.Last + 1) / ray.Samples);
+        p.ZStart = static_cast<float>(static_cast<double>(ray.First) / ray.Samples);
+        p.ZEnd = static_cast<float>(static_cast<double>(ray.Last + 1) / ray.Samples);
       }
-      closed.push_back(ray.Open);
-      ray.Front += (1.f - ray.Front) * ray.Open.A;
+      closed.push_back(p);
+      ray.Front += (1 - ray.Front) * std::min(ray.A, 1.0);
     }
     ray.HasOpen = false;
   }
@@ -381,23 +407,25 @@ int64_t SampleRayReference(const TransferFunction& tf,
   {
     const Segment& s = segs[i];
     ContinueOrOpen(ray, s.First, closed);
-    Partial& p = ray.Open;
     for (int32_t k = s.First; k <= s.Last; ++k)
     {
       const float sv = s.Value + s.Slope * static_cast<float>(k - s.First);
       float r, g, b, tau;
       tf.Lookup(sv, r, g, b, tau);
-      const float alpha = 1.f - std::exp(-tau * ray.Length);
-      AddSample(p, r, g, b, alpha);
+      const float alpha = -std::expm1(-tau * ray.Length);
+      const double w = (1 - ray.A) * alpha; // AddSample, in double
+      ray.R += w * r;
+      ray.G += w * g;
+      ray.B += w * b;
+      ray.A += w;
       ray.Last = k;
       ++taken;
-      if (ray.Front + (1.f - ray.Front) * p.A >= stop)
+      if (ray.Front + (1 - ray.Front) * ray.A >= stop)
       {
         ray.Done = true;
         break;
       }
     }
-    ray.OpenT = 1.f - p.A;
   }
   return taken;
 }

@@ -8,11 +8,15 @@
 // and is closed at a gap. The ray stops after the sample at which its opacity (the closed
 // partials in front, then the open one) reaches `stop`.
 //
-// SampleRayReference is the plain loop (the arithmetic of AddSample in HvrPartial.h).
-// SampleRay computes the samples' colours and opacities with SIMD (Google Highway, dispatched
-// at run time to the best instruction set of the CPU) and keeps the open partial's
-// transmittance T (alpha of the partial = 1 - T, T <- T exp(-tau L)); it differs from the
-// reference by the rounding of exp and of that product (tested: TestSampleKernel).
+// SampleRayReference is the plain loop (the arithmetic of AddSample in HvrPartial.h, with
+// alpha = -expm1(-tau L), exact however faint the sample). SampleRay computes the samples'
+// colours and opacities with SIMD (Google Highway, dispatched at run time to the best
+// instruction set of the CPU): within a vector of samples the opacity of samples 0 .. l by
+// themselves, E_l = -expm1(prefix sum of -tau L), and each sample's weight the opacity it
+// adds, (1 - A) (E_l - E_l-1); it differs from the reference by the rounding of expm1 and of
+// those differences (tested: TestSampleKernel). Both accumulate the open partial in double:
+// a float opacity of 1/2 cannot take a weight below 3e-8, and a float transmittance near 1
+// none below 6e-8 (10^5 samples of tau L = 1e-9 made opacity 0).
 #ifndef HvrSampleKernel_h
 #define HvrSampleKernel_h
 
@@ -28,10 +32,12 @@ namespace hvr
 /// One ray's compositing state between calls.
 struct RayState
 {
-  Partial Open;                 ///< the open partial's colour and opacity, if HasOpen
+  /// The open partial, if HasOpen: premultiplied colour and opacity in double (see above),
+  /// and its transmittance T = 1 - A, which exact mode keeps apart (1 - A loses T's low
+  /// digits once T < 1/2, T loses A's once A < 1/2).
+  double R = 0, G = 0, B = 0, A = 0, T = 1;
   int32_t First = 0, Last = -1; ///< its samples
-  float OpenT = 1;              ///< its transmittance (1 - Open.A)
-  float Front = 0;              ///< opacity of the ray's closed partials
+  double Front = 0;             ///< opacity of the ray's closed partials
   float Length = 0;             ///< world length per sample
   int32_t Samples = 1; ///< samples per ray: a closed partial covers [First / S, (Last + 1) / S]
   /// Exact mode: the open partial's view depths, and how view depth becomes normalized
