@@ -177,6 +177,15 @@ void Frame::Begin(const TetMesh& mesh,
   {
     this->Fail("invalid view");
   }
+  if (tf.Size() == 0)
+  {
+    this->Fail("the transfer function is not set (TransferFunction::Set refused its arguments)");
+  }
+  if (options.Sampling.SamplesPerRay > MaxSamplesPerRay)
+  {
+    this->Fail("a frame takes at most " + std::to_string(MaxSamplesPerRay) + " samples per ray, " +
+      std::to_string(options.Sampling.SamplesPerRay) + " were asked for");
+  }
 }
 
 void Frame::AssessCells()
@@ -222,10 +231,11 @@ void Frame::AssessCells()
       std::to_string(this->W) + " x " + std::to_string(this->H) + ")");
   }
   this->Assess.AutoSamples = false;
+  const bool tooMany = o.Sampling.SamplesPerRay > MaxSamplesPerRay; // failed in Begin
   this->Assess.Depth = MakeDepthSampling(r[0],
     -r[1],
     this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay(r[0], -r[1])
-                                                  : o.Sampling.SamplesPerRay);
+                                                  : (tooMany ? 0 : o.Sampling.SamplesPerRay));
   if (o.Progress)
   {
     o.Progress(0.05);

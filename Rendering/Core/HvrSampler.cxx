@@ -540,6 +540,12 @@ bool Sampler::Sample(const TetMesh& mesh,
       " pixels, or the assessed region does not start on a block corner";
     return false;
   }
+  if (depth.Count > MaxSamplesPerRay)
+  {
+    error = "at most " + std::to_string(MaxSamplesPerRay) + " samples per ray, not " +
+      std::to_string(depth.Count);
+    return false;
+  }
   if (this->Cells.empty() || depth.Count <= 0 || !(depth.Step > 0) || reg.Empty() ||
     !view.IsValid())
   {

@@ -56,6 +56,11 @@ enum class Integration
   Exact
 };
 
+/// The most samples per ray a frame takes (a larger SamplesPerRay is an error): sample indices
+/// and counts are 32-bit, partial depths floats (1 / S must stay far above their rounding, see
+/// PartialDepthTolerance), and the mapper and hybrid-render clamp or refuse beyond it.
+constexpr int MaxSamplesPerRay = 1000000;
+
 struct SamplerOptions
 {
   hvr::Integration Integration = Integration::Sampled;
