@@ -4,6 +4,7 @@ add_executable(HybridVolumeCoreTests
   TestAutoSamples.cxx
   TestExact.cxx
   TestExactIntegral.cxx
+  TestExtremes.cxx
   TestInteractive.cxx
   TestKernels.cxx
   TestPartials.cxx
