@@ -168,8 +168,10 @@ bool HvrWarnAboutSkippedCells(vtkObject* object, const hvr::RankStatistics& mine
   {
     vtkWarningWithObjectMacro(object,
       "Skipped " << cells.Invalid << " tetrahedra: " << cells.Degenerate << " with zero volume, "
-                 << cells.NonFinite << " with non-finite coordinates or scalars, " << cells.BadIds
-                 << " with bad point ids.");
+                 << cells.NonFinite
+                 << " with non-finite coordinates or scalars (or scalars beyond float's range, "
+                    "+-3.4e38), "
+                 << cells.BadIds << " with bad point ids.");
   }
   if (mine.OverlappingPartials > 0)
   {

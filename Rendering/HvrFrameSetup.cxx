@@ -399,8 +399,25 @@ bool LinearNodes(vtkColorTransferFunction* f, std::vector<double>& xs)
   return true;
 }
 
+// The colour and opacity of the property's functions at scalar v.
+void EvaluateProperty(vtkVolumeProperty* prop, bool gray, double v, double out[4])
+{
+  if (gray)
+  {
+    out[0] = out[1] = out[2] = prop->GetGrayTransferFunction(0)->GetValue(v);
+  }
+  else
+  {
+    prop->GetRGBTransferFunction(0)->GetColor(v, out);
+  }
+  out[3] = prop->GetScalarOpacity(0)->GetValue(v);
+}
+
 // The exact model from the functions' nodes within the range (and the range's ends), if the
-// functions are piecewise linear in RGB.
+// functions are piecewise linear in RGB. Two nodes at one scalar (a step, with
+// AllowDuplicateScalars) become two breakpoints one double ulp apart, with the values just
+// below and just above it (the model is continuous; a single breakpoint there made the step a
+// ramp to the next node: 23% of opacity off at a step half-way through a block).
 void SetNodeModel(vtkVolumeProperty* prop, const double range[2], hvr::TransferFunction& tf)
 {
   std::vector<double> xs = { range[0], range[1] };
@@ -413,24 +430,26 @@ void SetNodeModel(vtkVolumeProperty* prop, const double range[2], hvr::TransferF
     return;
   }
   std::sort(xs.begin(), xs.end());
+  const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> x, rgba;
-  for (const double v : xs)
+  for (size_t i = 0; i < xs.size(); ++i)
   {
+    const double v = xs[i];
     if (v < range[0] || v > range[1] || (!x.empty() && !(v > x.back())))
     {
       continue;
     }
+    const bool step = i + 1 < xs.size() && xs[i + 1] == v && v > range[0] && v < range[1];
+    double c[4];
+    EvaluateProperty(prop, gray, step ? std::nextafter(v, -inf) : v, c);
     x.push_back(v);
-    double c[3];
-    if (gray)
+    rgba.insert(rgba.end(), c, c + 4);
+    if (step)
     {
-      c[0] = c[1] = c[2] = prop->GetGrayTransferFunction(0)->GetValue(v);
+      EvaluateProperty(prop, gray, std::nextafter(v, inf), c);
+      x.push_back(std::nextafter(v, inf));
+      rgba.insert(rgba.end(), c, c + 4);
     }
-    else
-    {
-      prop->GetRGBTransferFunction(0)->GetColor(v, c);
-    }
-    rgba.insert(rgba.end(), { c[0], c[1], c[2], prop->GetScalarOpacity(0)->GetValue(v) });
   }
   tf.SetModel(x, rgba);
 }
