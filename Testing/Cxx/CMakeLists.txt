@@ -6,6 +6,7 @@ set(_hvr_vtk_tests
   TestRegressionImages
   TestOpaqueGeometry
   TestBadInput
+  TestExtremeInput
   TestVTKIntegratorConventions
   TestThreads
   TestCameraProjections
