@@ -603,7 +603,9 @@ TEST(Extremes, AHundredThousandFaintSamplesAgainstALongDoubleReference)
   //  a) contiguous (one partial),                       total opacity ~3e-3;
   //  b) behind a first sample of opacity 1/2 (a float opacity of 1/2 cannot take a weight
   //     below 3e-8: all 10^5 would be lost, 0.38/255 here),
-  //  c) with a gap after every segment (10^5 partials composited by CompositePixel).
+  //  c) with a gap after every segment (10^5 partials composited by CompositePixel), alone
+  //     and behind the first sample of opacity 1/2 (a partial of its own: the compositor's
+  //     sum must take the faint partials' shares behind it).
   // Against the long-double composite of the same samples (each sample's r, g, b, tau as the
   // table gives them, alpha = -expm1(-tau L)): the bound is 0.5/255 accumulated; the
   // faint end is held to 1e-4 of the answer (the float weights' rounding, 6e-8 each, and the
@@ -622,7 +624,8 @@ TEST(Extremes, AHundredThousandFaintSamplesAgainstALongDoubleReference)
   };
   for (const Case& k : { Case{ "contiguous", false, false },
          Case{ "behind 1/2", true, false },
-         Case{ "with gaps", false, true } })
+         Case{ "with gaps", false, true },
+         Case{ "with gaps, behind 1/2", true, true } })
   {
     std::vector<hvr::Segment> segs;
     int32_t at = 0;
@@ -630,7 +633,7 @@ TEST(Extremes, AHundredThousandFaintSamplesAgainstALongDoubleReference)
     {
       // Scalar 1, length ln 2: alpha 1/2 in a segment of its own, just before the faint ones.
       segs.push_back({ 0, at, at, 1.f, 0.f });
-      ++at;
+      at += k.Gaps ? 2 : 1;
     }
     for (int i = 0; i < n; ++i)
     {
