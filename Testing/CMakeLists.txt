@@ -76,6 +76,7 @@ foreach (_bad
     "NoData|--size;10x10|exactly one of --dataset"
     "BadSize|--dataset;enzo;--size;10by10|expected WxH"
     "BadSamples|--dataset;enzo;--samples;0|must be an integer"
+    "TooManySamples|--dataset;enzo;--samples;1000001|must be an integer in .1, 1000000."
     "BadPreset|--dataset;enzo;--tf;opaque|unknown preset"
     "BadCamera|--dataset;enzo;--camera;sideways|unknown preset"
     "MissingFile|--input;/nonexistent/mesh.vtu|cannot open input file"
