@@ -231,7 +231,8 @@ void Frame::AssessCells()
       std::to_string(this->W) + " x " + std::to_string(this->H) + ")");
   }
   this->Assess.AutoSamples = false;
-  const bool tooMany = o.Sampling.SamplesPerRay > MaxSamplesPerRay; // failed in Begin
+  // Failed in Begin: nothing to sample (an empty table is never read, whatever the culling).
+  const bool tooMany = o.Sampling.SamplesPerRay > MaxSamplesPerRay || this->TF->Size() == 0;
   this->Assess.Depth = MakeDepthSampling(r[0],
     -r[1],
     this->Agreed && o.Sampling.SamplesPerRay <= 0 ? this->ChooseSamplesPerRay(r[0], -r[1])
