@@ -6,6 +6,7 @@ add_executable(HybridVolumeCoreTests
   TestCellTypes.cxx
   TestExact.cxx
   TestExactIntegral.cxx
+  TestExtremes.cxx
   TestInteractive.cxx
   TestKernels.cxx
   TestPartials.cxx

@@ -8,6 +8,7 @@ set(_hvr_vtk_tests
   TestOpaqueGeometry
   TestOpaqueGeometryPerspective
   TestBadInput
+  TestExtremeInput
   TestVTKIntegratorConventions
   TestThreads
   TestCameraProjections
