@@ -54,6 +54,9 @@ Parallel (under mpiexec -n N; every rank keeps its own piece):
   --split spatial|random|none (default spatial): how cells are dealt to ranks (a generated
         dataset is generated piece by piece when spatial; files are split at load time;
         none leaves every cell on rank 0 and the other ranks empty)
+  --redistribute when-unbalanced|always|never (default when-unbalanced): the mapper moves
+        the cells with VTK's vtkRedistributeDataSetFilter once when the most cells on a
+        rank exceed 1.5 x the mean (e.g. --split none), always, or never
   --exchange mpi|pairwise (default mpi): the ranks' direct sends through MPI's non-blocking
         sends, or pair by pair with blocking sends (the path of a VTK without MPI)
 Output:
@@ -102,6 +105,7 @@ const std::vector<std::string> ValuedOptions = { "--dataset",
   "--mode",
   "--threshold",
   "--split",
+  "--redistribute",
   "--exchange",
   "--integration",
   "--test-abort-rank" };
@@ -424,6 +428,16 @@ void ParseParallel(const std::map<std::string, std::string>& opt, RenderOptions&
       Bad("--split: expected spatial, random or none, got '" + s + "'");
     }
     o.SplitMode = s == "spatial" ? Split::Spatial : (s == "random" ? Split::Random : Split::None);
+  }
+  if (opt.count("--redistribute"))
+  {
+    o.Redistribute = opt.at("--redistribute");
+    if (o.Redistribute != "when-unbalanced" && o.Redistribute != "always" &&
+      o.Redistribute != "never")
+    {
+      Bad(
+        "--redistribute: expected when-unbalanced, always or never, got '" + o.Redistribute + "'");
+    }
   }
   if (opt.count("--exchange"))
   {

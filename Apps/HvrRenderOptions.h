@@ -62,6 +62,8 @@ struct RenderOptions
   double Threshold = -1; ///< -1: auto
   bool ThresholdGiven = false;
   hvr::Split SplitMode = hvr::Split::Spatial;
+  /// "when-unbalanced", "always" or "never" (the mapper's Redistribute)
+  std::string Redistribute = "when-unbalanced";
   std::string Exchange = "mpi";        ///< "mpi" or "pairwise" (the mapper's ExchangeThroughMPI)
   std::string Integration = "sampled"; ///< "sampled" or "exact" (the mapper's IntegrationMode)
   /// Hidden test flag --test-abort-rank R (not in --help): on rank R, an AbortCheckEvent

@@ -364,6 +364,11 @@ void BuildMapper(const RenderOptions& opt, const LoadedMesh& mesh, Scene& scene)
     h->SetVectorComponent(std::max(0, mesh.Scalars.Component));
   }
   h->SetExchangeThroughMPI(opt.Exchange == "mpi");
+  h->SetRedistribute(opt.Redistribute == "always"
+      ? vtkHybridUnstructuredVolumeMapper::REDISTRIBUTE_ALWAYS
+      : (opt.Redistribute == "never"
+            ? vtkHybridUnstructuredVolumeMapper::REDISTRIBUTE_NEVER
+            : vtkHybridUnstructuredVolumeMapper::REDISTRIBUTE_WHEN_UNBALANCED));
   h->SetIntegrationMode(opt.Integration == "exact" ? vtkHybridUnstructuredVolumeMapper::EXACT
                                                    : vtkHybridUnstructuredVolumeMapper::SAMPLED);
 }

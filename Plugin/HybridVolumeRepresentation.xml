@@ -118,7 +118,23 @@
           order: every cell is sampled on its own rank (the baseline).
         </Documentation>
       </IntVectorProperty>
-            <IntVectorProperty name="HybridIntegration" command="SetIntegrationMode"
+      <IntVectorProperty name="HybridRedistribute" command="SetRedistribute"
+                         label="Redistribute" default_values="1" number_of_elements="1">
+        <EnumerationDomain name="enum">
+          <Entry text="Never" value="0" />
+          <Entry text="When Unbalanced" value="1" />
+          <Entry text="Always" value="2" />
+        </EnumerationDomain>
+        <Documentation>
+          Parallel only. Whether the ranks' pieces are moved before rendering. When
+          Unbalanced: once the most cells on a rank exceed 1.5 times the mean (a single .vtu
+          read by every rank leaves all its cells on rank 0), the cells are redistributed with
+          VTK's vtkRedistributeDataSetFilter, once, and kept until the data changes. Always:
+          whatever the counts. Never: every rank renders the piece it has. The picture is the
+          same; the statistics' "redistribution" says what was done and its time.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="HybridIntegration" command="SetIntegrationMode"
                          label="Integration" default_values="0" number_of_elements="1">
         <EnumerationDomain name="enum">
           <Entry text="Sampled" value="0" />
@@ -298,6 +314,7 @@
           </PropertyGroup>
           <PropertyGroup label="Hybrid Volume: Parallel (no effect on one process)">
             <Property name="HybridMode" />
+            <Property name="HybridRedistribute" />
             <Property name="HybridAutomaticThreshold" />
             <Property name="HybridCellSizeThreshold" />
             <Hints>

@@ -116,6 +116,17 @@ nlohmann::ordered_json FrameJSON(const hvr::FrameStatistics& stats, const HvrFra
   frame["interactive"] = f.Quality.Interactive;
   frame["image_sample_distance"] = f.Quality.ImageSampleDistance;
   frame["viewport"] = { f.Viewport[0], f.Viewport[1] };
+  const HvrBalanceReport& b = f.Balance;
+  frame["redistribution"] = { { "mode", b.Mode },
+    { "threshold", b.Threshold },
+    { "available", b.Available },
+    { "redistributed", b.Redistributed },
+    { "this_frame", b.RanThisFrame },
+    { "seconds", b.Seconds },
+    { "imbalance_before", b.ImbalanceBefore },
+    { "imbalance_after", b.ImbalanceAfter },
+    { "cells_before", b.CellsBefore },
+    { "cells_after", b.CellsAfter } };
   return frame;
 }
 } // namespace

@@ -6,6 +6,7 @@
 
 #include "HvrFrameQuality.h"
 #include "HvrFrameRun.h"
+#include "HvrInputBalance.h"
 #include "HvrStatistics.h"
 
 #include <nlohmann/json.hpp>
@@ -18,12 +19,13 @@ class vtkObject;
 struct HvrFrameFacts
 {
   double FrameSeconds = 0;   ///< the render, the input's preparation excluded
-  double PrepareSeconds = 0; ///< the input's preparation (0 when it was up to date)
+  double PrepareSeconds = 0; ///< the input's preparation and redistribution (0: up to date)
   double DrawSeconds = 0;    ///< drawing the image into the viewport
   HvrFrameRunInfo Run;       ///< threads, backend, exchange
   bool Aborted = false;
   HvrFrameQuality Quality;
   int Viewport[2] = { 0, 0 };
+  HvrBalanceReport Balance; ///< what the redistribution of the pieces did
 };
 
 /// The reports of one frame, as the mapper's GetLastFrameStatistics (JSON),

@@ -19,6 +19,7 @@
 #include "HvrFrameRun.h"
 #include "HvrFrameSetup.h"
 #include "HvrImageDraw.h"
+#include "HvrInputBalance.h"
 #include "HvrInputMesh.h"
 
 #include <algorithm>
@@ -59,6 +60,7 @@ struct vtkHybridUnstructuredVolumeMapper::FrameSetup
 
 struct vtkHybridUnstructuredVolumeMapper::Internals
 {
+  HvrInputBalance Balance;
   HvrInputMesh Input;
   hvr::TransferFunction TF;
   hvr::Frame Frame;
@@ -245,7 +247,7 @@ bool vtkHybridUnstructuredVolumeMapper::RenderTarget(vtkRenderer* ren,
   // In parallel a rank without a usable piece still takes part (with an empty one), so that
   // the others render theirs; the error was reported when the input changed.
   FrameSetup setup;
-  if ((!this->UpdateInput(vol) && !parallel) ||
+  if ((!this->UpdateInput(vol, parallel) && !parallel) ||
     !this->SetUpFrame(ren, vol, target, parallel, setup))
   {
     return false;
@@ -271,14 +273,25 @@ bool vtkHybridUnstructuredVolumeMapper::RenderTarget(vtkRenderer* ren,
   return ran;
 }
 
-bool vtkHybridUnstructuredVolumeMapper::UpdateInput(vtkVolume* vol)
+bool vtkHybridUnstructuredVolumeMapper::UpdateInput(vtkVolume* vol, bool parallel)
 {
   Internals& in = *this->Internal;
   HvrScalarSelection selection;
   selection.Vectors = this->VectorMode != DISABLED;
   selection.Magnitude = this->VectorMode == MAGNITUDE;
   selection.Component = this->VectorComponent;
-  const bool usable = in.Input.Update(this, this->GetInput(), selection, vol->GetMatrix());
+  // In parallel, the pieces balanced first (collective; a no-op unless something changed).
+  const HvrRedistribute mode = this->Redistribute == REDISTRIBUTE_ALWAYS
+    ? HvrRedistribute::Always
+    : (this->Redistribute == REDISTRIBUTE_NEVER ? HvrRedistribute::Never
+                                                : HvrRedistribute::WhenUnbalanced);
+  vtkUnstructuredGridBase* piece = in.Balance.Piece(this,
+    this->GetInput(),
+    parallel ? this->Controller : nullptr,
+    mode,
+    this->RedistributeImbalance,
+    in.Facts.Balance);
+  const bool usable = in.Input.Update(this, piece, selection, vol->GetMatrix());
   if (in.Input.RebuildSeconds() > 0)
   {
     in.WarnedInvalid = false;
@@ -408,8 +421,9 @@ void vtkHybridUnstructuredVolumeMapper::DrawImage(vtkRenderer* ren,
 void vtkHybridUnstructuredVolumeMapper::ReportFrame(double tStart)
 {
   Internals& in = *this->Internal;
-  in.Facts.FrameSeconds = Now() - tStart - in.Input.RebuildSeconds();
-  in.Facts.PrepareSeconds = in.Input.RebuildSeconds();
+  const double prepare = in.Input.RebuildSeconds() + in.Facts.Balance.Seconds;
+  in.Facts.FrameSeconds = Now() - tStart - prepare;
+  in.Facts.PrepareSeconds = prepare;
   in.Facts.Aborted = in.Result.Aborted;
   in.Report = HvrReportFrame(in.Result.Stats, in.Facts);
   if (!in.Result.Aborted)
@@ -450,6 +464,8 @@ void vtkHybridUnstructuredVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Mode: " << this->Mode << "\n";
   os << indent << "Threshold: " << this->Threshold << "\n";
   os << indent << "ImageCollection: " << this->ImageCollection << "\n";
+  os << indent << "Redistribute: " << this->Redistribute << "\n";
+  os << indent << "RedistributeImbalance: " << this->RedistributeImbalance << "\n";
   os << indent << "ExchangeThroughMPI: " << this->ExchangeThroughMPI << "\n";
   os << indent << "LogStatistics: " << this->LogStatistics << "\n";
   os << indent << "Controller: " << this->Controller << "\n";

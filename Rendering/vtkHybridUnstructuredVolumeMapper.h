@@ -84,7 +84,9 @@
  *
  * Parallel rendering: with a controller of more than one process, Render() is collective
  * (every rank must call it for the same frame, with the same camera and viewport size). Each
- * rank's input is its own piece; nothing is redistributed. Mode ObjectOrder samples every
+ * rank's input is its own piece; pieces whose cell counts are badly unbalanced (a single file
+ * read on rank 0) are redistributed once with vtkRedistributeDataSetFilter and kept until the
+ * input changes (Redistribute). Mode ObjectOrder samples every
  * visible cell where it lives and sends the partials to the owners of the image tiles; Hybrid
  * (default) does so for small cells and sends large cells (with their vertices and scalars)
  * to the tile owners, who sample them in image order. Tiles are dealt by estimated work. The
@@ -423,6 +425,40 @@ public:
 
   enum
   {
+    REDISTRIBUTE_NEVER = 0,
+    REDISTRIBUTE_WHEN_UNBALANCED = 1,
+    REDISTRIBUTE_ALWAYS = 2
+  };
+  ///@{
+  /**
+   * Whether the ranks' pieces are moved before they are rendered in parallel (no effect on one
+   * process). WHEN_UNBALANCED (default): when the most cells on a rank exceed
+   * RedistributeImbalance times the mean (a single file read by every rank leaves all its
+   * cells on rank 0: imbalance N on N ranks); ALWAYS: whatever the counts; NEVER: each rank
+   * renders its own piece. The cells are moved by VTK's vtkRedistributeDataSetFilter (a k-d
+   * tree of cell centres, each cell to exactly one rank: 2^k regions, so on 3 ranks one rank
+   * gets two) once, collectively, and the result is rendered frame after frame until the
+   * input, this setting or the threshold changes on some rank. The picture is the same (it
+   * does not depend on which rank holds a cell); the statistics' "redistribution" says what
+   * was done and its time, which is reported with the input's preparation, apart from the
+   * frame. Needs VTK::FiltersParallelDIY2 (else unbalanced pieces are warned about and rendered
+   * as they are).
+   */
+  vtkSetClampMacro(Redistribute, int, REDISTRIBUTE_NEVER, REDISTRIBUTE_ALWAYS);
+  vtkGetMacro(Redistribute, int);
+  ///@}
+
+  ///@{
+  /**
+   * Most cells on a rank over the mean above which WHEN_UNBALANCED redistributes; default 1.5,
+   * at least 1.
+   */
+  vtkSetClampMacro(RedistributeImbalance, double, 1.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(RedistributeImbalance, double);
+  ///@}
+
+  enum
+  {
     COLLECT_ON_ROOT = 0,
     COLLECT_ON_ALL = 1,
     COLLECT_NONE = 2
@@ -504,6 +540,8 @@ protected:
   int Mode = HYBRID;
   double Threshold = -1;
   int ImageCollection = COLLECT_ON_ROOT;
+  int Redistribute = REDISTRIBUTE_WHEN_UNBALANCED;
+  double RedistributeImbalance = 1.5;
   bool ExchangeThroughMPI = true;
   bool LogStatistics = false;
   double GlobalBounds[6] = { 1, -1, 1, -1, 1, -1 };
@@ -515,7 +553,7 @@ private:
 
   // The steps of Render().
   /** Brings the input mesh up to date; false if it cannot be rendered. */
-  bool UpdateInput(vtkVolume* vol);
+  bool UpdateInput(vtkVolume* vol, bool parallel);
   struct FrameTarget;
   /** A frame for `target` (Render's viewport drawn with OpenGL, or RenderImage's image). */
   bool RenderTarget(vtkRenderer* ren, vtkVolume* vol, const FrameTarget& target);

@@ -256,6 +256,17 @@ if (MPIEXEC_EXECUTABLE)
   else ()
     set(_exchange pairwise)
   endif ()
+  # Unbalanced pieces (one file on rank 0) redistributed once, balanced ones left alone.
+  foreach (_n 2 3)
+    add_test(NAME HybridVolume.MPI.Redistribute.${_n}
+      COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+        -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/redistribute-${_n}
+        -DMESH=${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes/mesh.vtu
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIRedistribute.cmake")
+    set_tests_properties(HybridVolume.MPI.Redistribute.${_n} PROPERTIES LABELS mpi TIMEOUT 600
+      RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
+  endforeach ()
   # N ranks with the default exchange, and 3 ranks exchanging pair by pair with blocking sends
   # (--exchange pairwise: the path of a VTK without MPI, run through the MPI controller).
   foreach (_case "1|1|" "2|2|" "3|3|" "4|4|" "3.Pairwise|3|pairwise")

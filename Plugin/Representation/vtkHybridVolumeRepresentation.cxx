@@ -377,6 +377,16 @@ int vtkHybridVolumeRepresentation::GetMode()
   return this->Mapper->GetMode();
 }
 
+void vtkHybridVolumeRepresentation::SetRedistribute(int mode)
+{
+  this->Mapper->SetRedistribute(mode);
+}
+
+int vtkHybridVolumeRepresentation::GetRedistribute()
+{
+  return this->Mapper->GetRedistribute();
+}
+
 void vtkHybridVolumeRepresentation::SetIntegrationMode(int mode)
 {
   this->Mapper->SetIntegrationMode(mode);

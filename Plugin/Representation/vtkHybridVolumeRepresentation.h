@@ -70,6 +70,8 @@ public:
   /** Forwarded to the mapper (see vtkHybridUnstructuredVolumeMapper). */
   void SetMode(int mode);
   int GetMode();
+  void SetRedistribute(int mode);
+  int GetRedistribute();
   void SetIntegrationMode(int mode);
   int GetIntegrationMode();
   void SetSamplesPerRay(int samples);
