@@ -406,6 +406,18 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       PASS_REGULAR_EXPRESSION "TestStatistics: ok")
   endforeach ()
 endif ()
+# One .vtu on 2 pvbatch ranks (all cells on rank 0) is redistributed by default.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  add_test(NAME HybridVolume.Representation.Redistribute.2
+    COMMAND ${MPIEXEC_EXECUTABLE} -n 2 --oversubscribe "${PVBATCH_EXECUTABLE}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRedistribute.py" "${_hvr_plugin}"
+      "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes/mesh.vtu"
+      "${CMAKE_CURRENT_BINARY_DIR}/redistribute")
+  set_tests_properties(HybridVolume.Representation.Redistribute.2 PROPERTIES
+    LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+    PASS_REGULAR_EXPRESSION "TestRedistribute: ok")
+endif ()
 # Progress of a long Hybrid Volume render through ParaView's progress handler and the
 # representation, and an abort from an AbortCheckEvent observer on the (root's) view window;
 # serial and on 2 ranks.
