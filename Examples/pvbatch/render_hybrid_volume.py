@@ -46,6 +46,9 @@ def parse_args(argv=None):
     p.add_argument("--volume-mapper", default="Projected tetra",
                    help='for --representation Volume: "Projected tetra", "Bunyk ray cast", "Resample To Image"')
     p.add_argument("--mode", choices=("hybrid", "object-order"), default="hybrid")
+    p.add_argument("--redistribute", choices=("when-unbalanced", "always", "never"),
+                   default="when-unbalanced",
+                   help="move unbalanced pieces before rendering (default when-unbalanced)")
     p.add_argument("--samples", type=int, default=512, help="samples per ray (default 512)")
     p.add_argument("--threshold", default="auto", help="cell-size threshold: auto or a number of samples")
     p.add_argument("--threads", type=int, default=0, help="threads per rank (0: all)")
@@ -215,6 +218,8 @@ def setup_display(args, src, view):
         display.SelectMapper = args.volume_mapper
     elif args.representation == "Hybrid Volume":
         display.HybridMode = "Hybrid" if args.mode == "hybrid" else "Object order"
+        display.HybridRedistribute = {"when-unbalanced": "When Unbalanced", "always": "Always",
+                                      "never": "Never"}[args.redistribute]
         display.HybridSamplesPerRay = args.samples
         display.HybridNumberOfThreads = args.threads
         if args.threshold == "auto":
