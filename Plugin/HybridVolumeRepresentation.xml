@@ -126,7 +126,7 @@
           <Entry text="Always" value="2" />
         </EnumerationDomain>
         <Documentation>
-          Parallel only. Whether the ranks' pieces are moved before rendering. When
+          Parallel only (no effect on one process). Whether the pieces are moved before rendering. When
           Unbalanced: once the most cells on a rank exceed 1.5 times the mean (a single .vtu
           read by every rank leaves all its cells on rank 0), the cells are redistributed with
           VTK's vtkRedistributeDataSetFilter, once, and kept until the data changes. Always:

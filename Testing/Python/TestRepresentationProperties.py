@@ -215,9 +215,9 @@ rep.RemoveObserver(observer)
 groups = [display.SMProxy.GetPropertyGroup(i) for i in range(display.SMProxy.GetNumberOfPropertyGroups())]
 parallel = [g for g in groups if g.GetXMLLabel() and "no effect on one process" in g.GetXMLLabel()]
 names = [parallel[0].GetProperty(i).GetXMLName() for i in range(parallel[0].GetNumberOfProperties())] if parallel else []
-check(names == ["HybridMode", "HybridAutomaticThreshold", "HybridCellSizeThreshold"],
-      "the group 'Hybrid Volume: Parallel (no effect on one process)' holds Mode and the thresholds (%s)" % names)
-for name in ("HybridMode", "HybridAutomaticThreshold", "HybridCellSizeThreshold"):
+check(names == ["HybridMode", "HybridRedistribute", "HybridAutomaticThreshold", "HybridCellSizeThreshold"],
+      "the group 'Hybrid Volume: Parallel (no effect on one process)' holds Mode, Redistribute and the thresholds (%s)" % names)
+for name in ("HybridMode", "HybridRedistribute", "HybridAutomaticThreshold", "HybridCellSizeThreshold"):
     doc = display.GetProperty(name).SMProperty.GetDocumentation().GetDescription()
     check("no effect on one process" in " ".join(doc.split()), "%s's documentation says it (%r...)" % (name, doc[:40]))
 
