@@ -257,6 +257,17 @@ if (MPIEXEC_EXECUTABLE)
   else ()
     set(_exchange pairwise)
   endif ()
+  # Unbalanced pieces (one file on rank 0) redistributed once, balanced ones left alone.
+  foreach (_n 2 3)
+    add_test(NAME HybridVolume.MPI.Redistribute.${_n}
+      COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+        -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DN=${_n}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/redistribute-${_n}
+        -DMESH=${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes/mesh.vtu
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIRedistribute.cmake")
+    set_tests_properties(HybridVolume.MPI.Redistribute.${_n} PROPERTIES LABELS mpi TIMEOUT 600
+      RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes)
+  endforeach ()
   # N ranks with the default exchange, and 3 ranks exchanging pair by pair with blocking sends
   # (--exchange pairwise: the path of a VTK without MPI, run through the MPI controller).
   foreach (_case "1|1|" "2|2|" "3|3|" "4|4|" "3.Pairwise|3|pairwise")
@@ -402,6 +413,18 @@ if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
       PASS_REGULAR_EXPRESSION "TestStatistics: ok")
   endforeach ()
+endif ()
+# One .vtu on 2 pvbatch ranks (all cells on rank 0) is redistributed by default.
+if (PVBATCH_EXECUTABLE AND MPIEXEC_EXECUTABLE)
+  add_test(NAME HybridVolume.Representation.Redistribute.2
+    COMMAND ${MPIEXEC_EXECUTABLE} -n 2 --oversubscribe "${PVBATCH_EXECUTABLE}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRedistribute.py" "${_hvr_plugin}"
+      "${PROJECT_SOURCE_DIR}/Examples/pvbatch" "${CMAKE_CURRENT_BINARY_DIR}/mpi/meshes/mesh.vtu"
+      "${CMAKE_CURRENT_BINARY_DIR}/redistribute")
+  set_tests_properties(HybridVolume.Representation.Redistribute.2 PROPERTIES
+    LABELS "plugin;mpi" TIMEOUT 300 RUN_SERIAL ON FIXTURES_REQUIRED mpi_meshes
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;LP_NUM_THREADS=0"
+    PASS_REGULAR_EXPRESSION "TestRedistribute: ok")
 endif ()
 # Progress of a long Hybrid Volume render through ParaView's progress handler and the
 # representation, and an abort from an AbortCheckEvent observer on the (root's) view window;
