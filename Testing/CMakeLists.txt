@@ -139,14 +139,20 @@ foreach (_case
     "base64|appended-base64.vtu|2560 (input )?cells"
     "zlib|appended-zlib.vtu|2560 (input )?cells"
     "lz4|appended-lz4.vtu|2560 (input )?cells"
-    "raw-98k|appended-raw-98k.vtu|98415 (input )?cells"
-    "pvtu|appended.pvtu|[0-9]+ (input )?cells")
+    "raw-98k|appended-raw-98k.vtu|98415 (input )?cells")
   string(REPLACE "|" ";" _p "${_case}")
   list(GET _p 0 _n)
   list(GET _p 1 _f)
   list(GET _p 2 _re)
   hvr_cli_case(Appended.${_n} ok "${_re}" --input "${_in}/${_f}" ${_small})
 endforeach ()
+# The .pvtu's two pieces split the 2560 tetrahedra (WriteCLIInputs.py checks that they are
+# disjoint): read together they are the grid once, and no partial composites overlap (a cell
+# in both pieces would be composited twice, and the mapper warns).
+set(HVR_CLI_NOT "appended data|overlapped")
+hvr_cli_case(Appended.pvtu ok "2560 input cells \\(2560 tetrahedra rendered\\)"
+  --input "${_in}/appended.pvtu" ${_small})
+unset(HVR_CLI_NOT)
 foreach (_case
     "NotXML|not-xml.vtu|is not a VTK XML file"
     "Empty|empty.vtu|is empty"
@@ -198,7 +204,10 @@ hvr_cli_case(BadFile.CellArrayAsPoint fail "no point array named 'pressure'.*add
   --input "${_in}/cell-field.vtu" --array pressure ${_small})
 # The summary line: input cells vs the tetrahedra the mapper renders (64 voxels split), and
 # on one process the mode the JSON reports, with mode/threshold said to have no effect.
-hvr_cli_case(Summary.HexCells ok "64 input cells \\([1-9][0-9][0-9]+ tetrahedra rendered\\)"
+# voxels.vtu is the 5^3-point image of WriteCLIInputs.py as voxels: 4^3 = 64 cells, each split
+# into 12 tetrahedra around an added centre point (HvrTetrahedralize.h): exactly 768.
+math(EXPR _hvr_voxel_tets "4 * 4 * 4 * 12")
+hvr_cli_case(Summary.HexCells ok "64 input cells \\(${_hvr_voxel_tets} tetrahedra rendered\\)"
   --input "${_in}/voxels.vtu" ${_small})
 set(HVR_CLI_NOT "mode serial")
 hvr_cli_case(Summary.OneProcessMode ok

@@ -15,13 +15,15 @@ from vtkmodules.vtkCommonDataModel import (vtkImageData, vtkMultiBlockDataSet,
                                            vtkPartitionedDataSet, vtkUnstructuredGrid)
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+from vtkmodules.vtkFiltersParallel import vtkExtractUnstructuredGridPiece
 from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
 from vtkmodules.vtkIOLegacy import vtkPolyDataWriter
 from vtkmodules.vtkIOParallelXML import (vtkXMLPartitionedDataSetWriter,
                                          vtkXMLPUnstructuredGridWriter)
 from vtkmodules.vtkIOExodus import vtkExodusIIWriter
 from vtkmodules.vtkIOXML import (vtkXMLImageDataWriter, vtkXMLMultiBlockDataWriter,
-                                 vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter)
+                                 vtkXMLPolyDataWriter, vtkXMLUnstructuredGridReader,
+                                 vtkXMLUnstructuredGridWriter)
 
 out = sys.argv[1]
 os.makedirs(out, exist_ok=True)
@@ -74,15 +76,46 @@ write_vtu(small, "appended-base64.vtu", "appended", encode=True)
 write_vtu(small, "appended-zlib.vtu", "appended", encode=False, compressor="zlib")
 write_vtu(small, "appended-lz4.vtu", "appended", encode=False, compressor="lz4")
 write_vtu(tets(blob_image(28)), "appended-raw-98k.vtu", "appended", encode=False)  # 98415 tets
+# A .pvtu of two disjoint pieces: the writer asks its input for piece i of 2 and
+# vtkExtractUnstructuredGridPiece answers with that piece's cells only (no ghost cells), as a
+# parallel writer would. (Given the grid directly, every piece would hold every cell.)
+pieces = vtkExtractUnstructuredGridPiece()
+pieces.SetInputData(small)
+pieces.CreateGhostCellsOff()
 pw = vtkXMLPUnstructuredGridWriter()
 pw.SetFileName(path("appended.pvtu"))
-pw.SetInputData(small)
+pw.SetInputConnection(pieces.GetOutputPort())
 pw.SetNumberOfPieces(2)
 pw.SetStartPiece(0)
 pw.SetEndPiece(1)
 pw.SetDataModeToAppended()
 pw.SetEncodeAppendedData(0)
 assert pw.Write() == 1
+
+
+def cell_keys(grid):
+    """Each cell as the sorted coordinates of its points (the same cell in two pieces has the
+    same key, whatever its point ids there)."""
+    pts = grid.GetPoints()
+    keys = []
+    for c in range(grid.GetNumberOfCells()):
+        ids = grid.GetCell(c).GetPointIds()
+        keys.append(tuple(sorted(pts.GetPoint(ids.GetId(i)) for i in range(ids.GetNumberOfIds()))))
+    return keys
+
+
+# The pieces split the grid: every cell in exactly one of them.
+piece_keys = []
+for i in range(2):
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(path("appended_%d.vtu" % i))
+    r.Update()
+    piece_keys.append(cell_keys(r.GetOutput()))
+whole = cell_keys(small)
+counts = [len(k) for k in piece_keys]
+assert sum(counts) == len(whole) and min(counts) > 0, (counts, len(whole))
+assert set(piece_keys[0]).isdisjoint(piece_keys[1]), "the .pvtu pieces share cells"
+assert set(piece_keys[0]) | set(piece_keys[1]) == set(whole), "the .pvtu pieces miss cells"
 
 # ---- Files to refuse, each for its own reason.
 with open(path("not-xml.vtu"), "wb") as f:
@@ -201,7 +234,9 @@ assert w.Write() == 1
 vox = vtkAppendFilter()
 vox.AddInputData(blob_image(5))
 vox.Update()
-write_vtu(vox.GetOutput(), "voxels.vtu")
+assert vox.GetOutput().GetNumberOfCells() == 64, vox.GetOutput().GetNumberOfCells()
+assert all(vox.GetOutput().GetCellType(c) == 11 for c in range(64)), "not all VTK_VOXEL"
+write_vtu(vox.GetOutput(), "voxels.vtu")  # Summary.HexCells expects 64 x 12 tetrahedra
 # ---- A 3-component point array 'vel' and a cell array 'cvel', with their magnitudes and
 # components precomputed as 1-component double arrays (the --component references).
 def with_vectors(grid):
