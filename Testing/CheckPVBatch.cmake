@@ -8,6 +8,12 @@
 # block of a multiblock dataset.
 # The pictures are compared by their max channel difference (HybridVolumeImageDiff), not
 # vtkRegressionTestImage, whose error cannot bound every channel (see HybridVolumeImageDiff.cxx).
+# Every scene must draw something, on every rank count: the share of its pixels that differ from
+# the grey background (by more than 4/255) must lie within the scene's bounds below, and its
+# statistics must count samples and sampled cells; the comparisons' blank-image guard is told the
+# background too, so that two pictures of nothing agree with nothing. The multiblock scene
+# renders the mesh of the mid-zoom scene as a block: it must give the mid-zoom picture (within
+# 2/255, the serial bound; measured 0). The clip must have removed cells.
 # -DPVBATCH -DMPIEXEC -DEXAMPLE -DPLUGIN -DDIFF -DOUT -DBASELINES -DN
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT_CONFIRM} 1)
@@ -22,9 +28,19 @@ set(scenes
   "clipped,--camera,mid-zoom,--clip-x,0.3,--tf,most-dense"
   "multiblock,--camera,mid-zoom,--group")
 set(baselined mid-zoom zoom-in-oo)
+set(background 0.32,0.34,0.43) # the example's view background
+# Lit fraction bounds of each scene: measured on 1, 2 and 4 ranks here (mid-zoom and multiblock
+# 0.550, zoom-in 1.000, image-order (zoom-out) 0.155, clipped 0.531), +-20% (at least
+# 0.03): room for other Mesa or compilers at the faint edges, while a scene that draws nothing,
+# loses a rank's piece or draws the background over the volume fails.
+set(lit_mid-zoom 0.44 0.66)
+set(lit_zoom-in-oo 0.97 1.0)
+set(lit_image-order 0.12 0.19)
+set(lit_clipped 0.42 0.64)
+set(lit_multiblock 0.44 0.66)
 
 function(diff a b tol what)
-  execute_process(COMMAND "${DIFF}" "${a}" "${b}" ${tol}
+  execute_process(COMMAND "${DIFF}" "${a}" "${b}" ${tol} --background ${background}
     RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
   string(STRIP "${o}${e}" msg)
   message(STATUS "${what}: ${msg}")
@@ -61,6 +77,20 @@ foreach (scene IN LISTS scenes)
   if (err OR li LESS 1)
     message(SEND_ERROR "${name}: load imbalance ${li} (${err})")
   endif ()
+  # Something was sampled, and the picture shows it over the background.
+  string(JSON samples ERROR_VARIABLE err GET "${stats}" hybrid samples)
+  string(JSON sampled ERROR_VARIABLE err2 GET "${stats}" hybrid cells sampled)
+  if (err OR err2 OR NOT samples GREATER 0 OR NOT sampled GREATER 0)
+    message(SEND_ERROR "${name} on ${N} rank(s): ${samples} samples of ${sampled} cells (${err}${err2})")
+  endif ()
+  string(JSON tets_${name} ERROR_VARIABLE err GET "${stats}" hybrid cells total)
+  execute_process(COMMAND "${DIFF}" --lit "${png}" ${background} ${lit_${name}}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  string(STRIP "${o}${e}" msg)
+  message(STATUS "${name}, ${N} rank(s): ${msg}")
+  if (NOT rc EQUAL 0)
+    message(SEND_ERROR "${name} on ${N} rank(s): the picture's lit fraction is out of bounds: ${msg}")
+  endif ()
   if (N EQUAL 1)
     list(FIND baselined ${name} b)
     if (NOT b EQUAL -1)
@@ -74,6 +104,14 @@ foreach (scene IN LISTS scenes)
     endif ()
   endif ()
 endforeach ()
+# The multiblock scene is the mid-zoom one, its mesh as a block; the clip removed cells.
+if (EXISTS "${OUT}/multiblock-${N}.png" AND EXISTS "${OUT}/mid-zoom-${N}.png")
+  diff("${OUT}/mid-zoom-${N}.png" "${OUT}/multiblock-${N}.png" 2
+    "multiblock vs mid-zoom, ${N} rank(s)")
+endif ()
+if (NOT tets_clipped LESS tets_mid-zoom)
+  message(SEND_ERROR "clipped: ${tets_clipped} tetrahedra rendered, the whole mesh ${tets_mid-zoom}")
+endif ()
 
 # Logging on request: rank 0 prints the frame table and the per-rank table every render.
 if (NOT N EQUAL 1)

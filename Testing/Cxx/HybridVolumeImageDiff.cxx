@@ -1,5 +1,14 @@
-// HybridVolumeImageDiff A.png B.png MAXDIFF: prints the maximum channel difference of two
-// images of the same size (0..255) and exits 0 if it is <= MAXDIFF, 1 otherwise.
+// HybridVolumeImageDiff A.png B.png MAXDIFF [--background R,G,B]: prints the maximum channel
+// difference of two images of the same size (0..255) and exits 0 if it is <= MAXDIFF, 1
+// otherwise. The reference A must show something: without --background some channel must be
+// non-zero, with it some pixel must differ from the background colour (R, G, B in [0, 1]) by
+// more than LitDifference in a channel, so that two pictures of nothing but a grey background
+// do not agree.
+//
+// HybridVolumeImageDiff --lit A.png R,G,B MIN [MAX]: prints the fraction of A's pixels that
+// differ from the background colour by more than LitDifference (in some channel) and exits 0 if
+// it is within [MIN, MAX] (fractions of the image; MAX defaults to 1), 1 otherwise: a scene
+// that draws nothing, or far less or more than it should, fails.
 //
 // The image tests (this tool in CheckMPI.cmake, CheckPVBatch.cmake, the GUI and client-server
 // tests; hvrtest::CompareWithBaseline in the VTK tests) use this max channel difference, not
@@ -24,39 +33,138 @@
 #include "vtkNew.h"
 #include "vtkPNGReader.h"
 #include "vtkPointData.h"
+#include "vtkSmartPointer.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <string>
+
+namespace
+{
+// A pixel is lit if a channel differs from the background by more than this (0..255): above
+// the 8-bit rounding of the background colour (1) and of the blend of a faint volume over it
+// (1), and above the 2-4/255 the image comparisons allow, so that rounding alone never counts.
+constexpr int LitDifference = 4;
+
+vtkSmartPointer<vtkImageData> ReadPNG(const char* file)
+{
+  vtkNew<vtkPNGReader> r;
+  r->SetFileName(file);
+  r->Update();
+  if (r->GetErrorCode() || !r->GetOutput()->GetPointData()->GetScalars())
+  {
+    std::cerr << "cannot read " << file << "\n";
+    return nullptr;
+  }
+  return r->GetOutput();
+}
+
+// "r,g,b" in [0, 1] as 0..255.
+bool ParseColor(const char* text, double rgb[3])
+{
+  char tail = 0;
+  if (std::sscanf(text, "%lf,%lf,%lf%c", &rgb[0], &rgb[1], &rgb[2], &tail) != 3)
+  {
+    std::cerr << "expected a colour r,g,b (each in [0, 1]), got '" << text << "'\n";
+    return false;
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    if (!(rgb[c] >= 0 && rgb[c] <= 1))
+    {
+      std::cerr << "colour components must be in [0, 1], got '" << text << "'\n";
+      return false;
+    }
+    rgb[c] *= 255;
+  }
+  return true;
+}
+
+// Pixels of the image that differ from the background (0..255) by more than LitDifference.
+long long LitPixels(vtkImageData* img, const double bg[3])
+{
+  vtkDataArray* x = img->GetPointData()->GetScalars();
+  const int nc = std::min(3, x->GetNumberOfComponents());
+  long long lit = 0;
+  for (vtkIdType p = 0; p < x->GetNumberOfTuples(); ++p)
+  {
+    bool on = false;
+    for (int c = 0; c < 3; ++c)
+    {
+      on = on || std::fabs(x->GetComponent(p, c < nc ? c : 0) - bg[c]) > LitDifference;
+    }
+    lit += on;
+  }
+  return lit;
+}
+
+int LitFraction(int argc, char* argv[])
+{
+  double bg[3];
+  if (argc != 5 && argc != 6)
+  {
+    std::cerr << "usage: HybridVolumeImageDiff --lit A.png R,G,B MIN [MAX]\n";
+    return 2;
+  }
+  auto img = ReadPNG(argv[2]);
+  if (!img || !ParseColor(argv[3], bg))
+  {
+    return 2;
+  }
+  const double lo = std::atof(argv[4]), hi = argc == 6 ? std::atof(argv[5]) : 1.0;
+  const long long n = img->GetPointData()->GetScalars()->GetNumberOfTuples();
+  const long long lit = LitPixels(img, bg);
+  const double f = n ? static_cast<double>(lit) / n : 0.0;
+  std::printf("lit fraction %.4f (%lld of %lld pixels differ from the background by more than "
+              "%d/255; expected %.4f .. %.4f) in %s\n",
+    f,
+    lit,
+    n,
+    LitDifference,
+    lo,
+    hi,
+    argv[2]);
+  return f >= lo && f <= hi ? 0 : 1;
+}
+} // namespace
 
 int main(int argc, char* argv[])
 {
-  if (argc != 4)
+  if (argc > 1 && std::string(argv[1]) == "--lit")
   {
-    std::cerr << "usage: HybridVolumeImageDiff A.png B.png MAXDIFF\n";
+    return LitFraction(argc, argv);
+  }
+  double bg[3] = { 0, 0, 0 };
+  const bool withBackground = argc == 6 && std::string(argv[4]) == "--background";
+  if (argc != 4 && !withBackground)
+  {
+    std::cerr << "usage: HybridVolumeImageDiff A.png B.png MAXDIFF [--background R,G,B]\n"
+                 "       HybridVolumeImageDiff --lit A.png R,G,B MIN [MAX]\n";
     return 2;
   }
-  vtkNew<vtkPNGReader> a, b;
-  for (auto* r : { a.Get(), b.Get() })
+  if (withBackground && !ParseColor(argv[5], bg))
   {
-    r->SetFileName(r == a.Get() ? argv[1] : argv[2]);
-    r->Update();
-    if (r->GetErrorCode() || !r->GetOutput()->GetPointData()->GetScalars())
-    {
-      std::cerr << "cannot read " << (r == a.Get() ? argv[1] : argv[2]) << "\n";
-      return 2;
-    }
+    return 2;
+  }
+  auto ia = ReadPNG(argv[1]);
+  auto ib = ReadPNG(argv[2]);
+  if (!ia || !ib)
+  {
+    return 2;
   }
   int da[3], db[3];
-  a->GetOutput()->GetDimensions(da);
-  b->GetOutput()->GetDimensions(db);
+  ia->GetDimensions(da);
+  ib->GetDimensions(db);
   if (da[0] != db[0] || da[1] != db[1])
   {
     std::cerr << "sizes differ: " << da[0] << "x" << da[1] << " vs " << db[0] << "x" << db[1]
               << "\n";
     return 1;
   }
-  vtkDataArray* x = a->GetOutput()->GetPointData()->GetScalars();
-  vtkDataArray* y = b->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* x = ia->GetPointData()->GetScalars();
+  vtkDataArray* y = ib->GetPointData()->GetScalars();
   const int nc = std::min(3, std::min(x->GetNumberOfComponents(), y->GetNumberOfComponents()));
   int worst = 0;
   long long lit = 0;
@@ -71,6 +179,18 @@ int main(int argc, char* argv[])
     }
   }
   const int tol = std::atoi(argv[3]);
+  if (withBackground)
+  {
+    lit = LitPixels(ia, bg);
+    std::cout << "max channel difference " << worst << "/255 (tolerance " << tol << "), " << lit
+              << " pixels of " << argv[1] << " differ from the background\n";
+    if (lit == 0)
+    {
+      std::cout << "the reference image shows only the background: nothing was compared\n";
+      return 1;
+    }
+    return worst <= tol ? 0 : 1;
+  }
   std::cout << "max channel difference " << worst << "/255 (tolerance " << tol << "), " << lit
             << " lit channels in " << argv[1] << "\n";
   if (lit == 0)
