@@ -294,13 +294,15 @@ if (MPIEXEC_EXECUTABLE)
       LABELS "mpi;cli" TIMEOUT 300 RUN_SERIAL ON)
   endforeach ()
   # Automatic samples on 2 ranks: the pilot frames and the root's choice are collective (no
-  # hang) and every rank samples the chosen depths.
+  # hang), the choice is one process's, and every rank samples the chosen depths (the picture
+  # is the serial one at the reported samples per ray; CheckMPIAutoSamples.cmake).
   add_test(NAME HybridVolume.MPI.AutoSamples.2
-    COMMAND ${MPIEXEC_EXECUTABLE} -n 2 $<TARGET_FILE:hybrid-render> --dataset enzo
-      --cells 20000 --size 128x128 --threads 1 --samples auto --frames 2)
+    COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+      -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/auto-samples
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIAutoSamples.cmake")
   set_tests_properties(HybridVolume.MPI.AutoSamples.2 PROPERTIES LABELS "mpi;cli" TIMEOUT 300
-    RUN_SERIAL ON ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-    PASS_REGULAR_EXPRESSION "[0-9]+ samples per ray \\(auto: target error\\)")
+    RUN_SERIAL ON)
 endif ()
 
 # ---- The "Hybrid Volume" representation in pvbatch: serial (with baselines), then 2 and 4

@@ -10,6 +10,12 @@
 // it is within [MIN, MAX] (fractions of the image; MAX defaults to 1), 1 otherwise: a scene
 // that draws nothing, or far less or more than it should, fails.
 //
+// HybridVolumeImageDiff --float A.raw B.raw MAXDIFF: the same for two float images of
+// hybrid-render's --float-image (premultiplied RGBA float32, any size, the same in both):
+// prints the largest difference over the four channels and the RMSE, both in 1/255, and exits
+// 0 if the largest is <= MAXDIFF (a real number, in 1/255), 1 otherwise; A must have a pixel
+// of non-zero opacity.
+//
 // The image tests (this tool in CheckMPI.cmake, CheckPVBatch.cmake, the GUI and client-server
 // tests; hvrtest::CompareWithBaseline in the VTK tests) use this max channel difference, not
 // vtkRegressionTestImage, because VTK 9.2's check (ParaView 5.11) cannot say what they assert.
@@ -38,8 +44,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -128,6 +136,63 @@ int LitFraction(int argc, char* argv[])
     argv[2]);
   return f >= lo && f <= hi ? 0 : 1;
 }
+bool ReadFloats(const char* file, std::vector<float>& v)
+{
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  if (size <= 0 || size % 16 != 0)
+  {
+    std::cerr << "cannot read " << file << " as float RGBA (" << size << " bytes)\n";
+    return false;
+  }
+  v.resize(static_cast<size_t>(size) / 4);
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(v.data()), size);
+  return static_cast<bool>(in);
+}
+
+int FloatDiff(int argc, char* argv[])
+{
+  std::vector<float> a, b;
+  if (argc != 5)
+  {
+    std::cerr << "usage: HybridVolumeImageDiff --float A.raw B.raw MAXDIFF\n";
+    return 2;
+  }
+  if (!ReadFloats(argv[2], a) || !ReadFloats(argv[3], b))
+  {
+    return 2;
+  }
+  if (a.size() != b.size())
+  {
+    std::cerr << "sizes differ: " << a.size() / 4 << " vs " << b.size() / 4 << " pixels\n";
+    return 1;
+  }
+  double worst = 0, sum = 0;
+  long long covered = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+  {
+    const double d = std::fabs(static_cast<double>(a[i]) - b[i]);
+    worst = std::max(worst, d);
+    sum += d * d;
+    covered += i % 4 == 3 && a[i] > 0;
+  }
+  const double tol = std::atof(argv[4]);
+  std::printf("largest channel difference %.4f/255 (tolerance %.4f), rmse %.4f/255, %lld of "
+              "%zu pixels covered in %s\n",
+    255 * worst,
+    tol,
+    255 * std::sqrt(sum / a.size()),
+    covered,
+    a.size() / 4,
+    argv[2]);
+  if (covered == 0)
+  {
+    std::printf("the reference image is empty: nothing was compared\n");
+    return 1;
+  }
+  return 255 * worst <= tol ? 0 : 1;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -136,12 +201,17 @@ int main(int argc, char* argv[])
   {
     return LitFraction(argc, argv);
   }
+  if (argc > 1 && std::string(argv[1]) == "--float")
+  {
+    return FloatDiff(argc, argv);
+  }
   double bg[3] = { 0, 0, 0 };
   const bool withBackground = argc == 6 && std::string(argv[4]) == "--background";
   if (argc != 4 && !withBackground)
   {
     std::cerr << "usage: HybridVolumeImageDiff A.png B.png MAXDIFF [--background R,G,B]\n"
-                 "       HybridVolumeImageDiff --lit A.png R,G,B MIN [MAX]\n";
+                 "       HybridVolumeImageDiff --lit A.png R,G,B MIN [MAX]\n"
+                 "       HybridVolumeImageDiff --float A.raw B.raw MAXDIFF\n";
     return 2;
   }
   if (withBackground && !ParseColor(argv[5], bg))
