@@ -98,13 +98,33 @@ foreach (_bad
   set_tests_properties(HybridVolume.CLI.${_name}.Message PROPERTIES
     PASS_REGULAR_EXPRESSION "${_regex}" LABELS cli)
 endforeach ()
-# The speed-accuracy study of a scene: the exact row has no error, the automatic one says what
-# bounded its samples.
-add_test(NAME HybridVolume.CLI.AccuracyStudy
-  COMMAND hybrid-render --dataset enzo --cells 5000 --size 48x40 --threads 2 --samples auto
-    --accuracy-study exact,auto,32)
-set_tests_properties(HybridVolume.CLI.AccuracyStudy PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "exact +[0-9]+ +exact integration +[0-9.]+ +0.000 +0.000 +100.00%.*auto +[0-9]+ +(target error|minimum|maximum)")
+# The speed-accuracy study of a scene: its 32-sample row holds the errors of a direct
+# --samples 32 float image against a direct exact one (computed by the test), the exact row
+# none, the automatic one says what bounded its samples. And the options that shape the
+# picture, by what they promise in it (Testing/Python/TestCLIOptions.py says how each is
+# checked): --background, --colormap with --unit-distance and an explicit orthographic camera
+# (closed form), the --camera presets (the pixels whose rays meet the mesh's box), the --tf
+# presets (optical depths in the ratio of their opacity peaks).
+foreach (_case "AccuracyStudy|study" "Option.Background|background" "Option.Colormap|colormap"
+    "Option.Camera|camera" "Option.TF|tf")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _c)
+  add_test(NAME HybridVolume.CLI.${_n}
+    COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestCLIOptions.py"
+      "${_hvr_cli}" "${_hvr_out}/options-${_c}" ${_c})
+  set_tests_properties(HybridVolume.CLI.${_n} PROPERTIES LABELS cli TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "TestCLIOptions ${_c}: ok" FAIL_REGULAR_EXPRESSION "FAIL")
+endforeach ()
+# Every pixel of a frame of the Enzo-like scene, exact and sampled, against a brute-force
+# integration written in the test (numpy: rays from vtkCamera, barycentric interpolation in
+# each tetrahedron, the transfer function from its control points); see the script's header for
+# the tolerances and the sampled mode's bound.
+add_test(NAME HybridVolume.CLI.EnzoBruteForce
+  COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestEnzoBruteForce.py"
+    "${_hvr_cli}" "${_hvr_plugin}" "${_hvr_out}/brute-force")
+set_tests_properties(HybridVolume.CLI.EnzoBruteForce PROPERTIES LABELS "cli;accuracy" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "TestEnzoBruteForce: ok" FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME HybridVolume.CLI.Render
   COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DOUT=${_hvr_out}
     -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
