@@ -99,13 +99,33 @@ foreach (_bad
   set_tests_properties(HybridVolume.CLI.${_name}.Message PROPERTIES
     PASS_REGULAR_EXPRESSION "${_regex}" LABELS cli)
 endforeach ()
-# The speed-accuracy study of a scene: the exact row has no error, the automatic one says what
-# bounded its samples.
-add_test(NAME HybridVolume.CLI.AccuracyStudy
-  COMMAND hybrid-render --dataset enzo --cells 5000 --size 48x40 --threads 2 --samples auto
-    --accuracy-study exact,auto,32)
-set_tests_properties(HybridVolume.CLI.AccuracyStudy PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "exact +[0-9]+ +exact integration +[0-9.]+ +0.000 +0.000 +100.00%.*auto +[0-9]+ +(target error|minimum|maximum)")
+# The speed-accuracy study of a scene: its 32-sample row holds the errors of a direct
+# --samples 32 float image against a direct exact one (computed by the test), the exact row
+# none, the automatic one says what bounded its samples. And the options that shape the
+# picture, by what they promise in it (Testing/Python/TestCLIOptions.py says how each is
+# checked): --background, --colormap with --unit-distance and an explicit orthographic camera
+# (closed form), the --camera presets (the pixels whose rays meet the mesh's box), the --tf
+# presets (optical depths in the ratio of their opacity peaks).
+foreach (_case "AccuracyStudy|study" "Option.Background|background" "Option.Colormap|colormap"
+    "Option.Camera|camera" "Option.TF|tf")
+  string(REPLACE "|" ";" _p "${_case}")
+  list(GET _p 0 _n)
+  list(GET _p 1 _c)
+  add_test(NAME HybridVolume.CLI.${_n}
+    COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestCLIOptions.py"
+      "${_hvr_cli}" "${_hvr_out}/options-${_c}" ${_c})
+  set_tests_properties(HybridVolume.CLI.${_n} PROPERTIES LABELS cli TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "TestCLIOptions ${_c}: ok" FAIL_REGULAR_EXPRESSION "FAIL")
+endforeach ()
+# Every pixel of a frame of the Enzo-like scene, exact and sampled, against a brute-force
+# integration written in the test (numpy: rays from vtkCamera, barycentric interpolation in
+# each tetrahedron, the transfer function from its control points); see the script's header for
+# the tolerances and the sampled mode's bound.
+add_test(NAME HybridVolume.CLI.EnzoBruteForce
+  COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestEnzoBruteForce.py"
+    "${_hvr_cli}" "${_hvr_plugin}" "${_hvr_out}/brute-force")
+set_tests_properties(HybridVolume.CLI.EnzoBruteForce PROPERTIES LABELS "cli;accuracy" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "TestEnzoBruteForce: ok" FAIL_REGULAR_EXPRESSION "FAIL")
 add_test(NAME HybridVolume.CLI.Render
   COMMAND "${CMAKE_COMMAND}" -DCLI=${_hvr_cli} -DOUT=${_hvr_out}
     -DPVPYTHON=${PVPYTHON_EXECUTABLE} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
@@ -140,14 +160,20 @@ foreach (_case
     "base64|appended-base64.vtu|2560 (input )?cells"
     "zlib|appended-zlib.vtu|2560 (input )?cells"
     "lz4|appended-lz4.vtu|2560 (input )?cells"
-    "raw-98k|appended-raw-98k.vtu|98415 (input )?cells"
-    "pvtu|appended.pvtu|[0-9]+ (input )?cells")
+    "raw-98k|appended-raw-98k.vtu|98415 (input )?cells")
   string(REPLACE "|" ";" _p "${_case}")
   list(GET _p 0 _n)
   list(GET _p 1 _f)
   list(GET _p 2 _re)
   hvr_cli_case(Appended.${_n} ok "${_re}" --input "${_in}/${_f}" ${_small})
 endforeach ()
+# The .pvtu's two pieces split the 2560 tetrahedra (WriteCLIInputs.py checks that they are
+# disjoint): read together they are the grid once, and no partial composites overlap (a cell
+# in both pieces would be composited twice, and the mapper warns).
+set(HVR_CLI_NOT "appended data|overlapped")
+hvr_cli_case(Appended.pvtu ok "2560 input cells \\(2560 tetrahedra rendered\\)"
+  --input "${_in}/appended.pvtu" ${_small})
+unset(HVR_CLI_NOT)
 foreach (_case
     "NotXML|not-xml.vtu|is not a VTK XML file"
     "Empty|empty.vtu|is empty"
@@ -199,7 +225,10 @@ hvr_cli_case(BadFile.CellArrayAsPoint fail "no point array named 'pressure'.*add
   --input "${_in}/cell-field.vtu" --array pressure ${_small})
 # The summary line: input cells vs the tetrahedra the mapper renders (64 voxels split), and
 # on one process the mode the JSON reports, with mode/threshold said to have no effect.
-hvr_cli_case(Summary.HexCells ok "64 input cells \\([1-9][0-9][0-9]+ tetrahedra rendered\\)"
+# voxels.vtu is the 5^3-point image of WriteCLIInputs.py as voxels: 4^3 = 64 cells, each split
+# into 12 tetrahedra around an added centre point (HvrTetrahedralize.h): exactly 768.
+math(EXPR _hvr_voxel_tets "4 * 4 * 4 * 12")
+hvr_cli_case(Summary.HexCells ok "64 input cells \\(${_hvr_voxel_tets} tetrahedra rendered\\)"
   --input "${_in}/voxels.vtu" ${_small})
 set(HVR_CLI_NOT "mode serial")
 hvr_cli_case(Summary.OneProcessMode ok
@@ -311,13 +340,15 @@ if (MPIEXEC_EXECUTABLE)
       LABELS "mpi;cli" TIMEOUT 300 RUN_SERIAL ON)
   endforeach ()
   # Automatic samples on 2 ranks: the pilot frames and the root's choice are collective (no
-  # hang) and every rank samples the chosen depths.
+  # hang), the choice is one process's, and every rank samples the chosen depths (the picture
+  # is the serial one at the reported samples per ray; CheckMPIAutoSamples.cmake).
   add_test(NAME HybridVolume.MPI.AutoSamples.2
-    COMMAND ${MPIEXEC_EXECUTABLE} -n 2 $<TARGET_FILE:hybrid-render> --dataset enzo
-      --cells 20000 --size 128x128 --threads 1 --samples auto --frames 2)
+    COMMAND "${CMAKE_COMMAND}" -DCLI=$<TARGET_FILE:hybrid-render>
+      -DDIFF=$<TARGET_FILE:HybridVolumeImageDiff> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mpi/auto-samples
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckMPIAutoSamples.cmake")
   set_tests_properties(HybridVolume.MPI.AutoSamples.2 PROPERTIES LABELS "mpi;cli" TIMEOUT 300
-    RUN_SERIAL ON ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
-    PASS_REGULAR_EXPRESSION "[0-9]+ samples per ray \\(auto: target error\\)")
+    RUN_SERIAL ON)
 endif ()
 
 # ---- The "Hybrid Volume" representation in pvbatch: serial (with baselines), then 2 and 4
