@@ -44,6 +44,7 @@ set(background 0.32,0.34,0.43) # the example's view background
 # loses a rank's piece or draws the background over the volume fails.
 set(lit_mid-zoom 0.44 0.66)
 set(lit_zoom-in-oo 0.97 1.0)
+set(lit_zoom-in-hybrid 0.97 1.0) # the same picture as zoom-in-oo (compared below)
 set(lit_image-order 0.12 0.19)
 set(lit_clipped 0.42 0.64)
 set(lit_multiblock 0.44 0.66)
