@@ -39,14 +39,20 @@ endif ()
 # The algorithm, in plain C++.
 add_subdirectory(Rendering/Core)
 
-# The VTK modules (Rendering, Filters) are built by the ParaView plugin. paraview_plugin_build
-# adds the directory of each scanned paraview.plugin file as a subdirectory, so the file sits
-# in Plugin/ next to the CMake code that calls paraview_add_plugin.
+# The VTK modules (Rendering, Filters) are built by the ParaView plugin, declared by the
+# top-level paraview.plugin (the project's layout: Plugin, Filters, Rendering, Testing, Data,
+# CMakeLists.txt, paraview.plugin, README.md). ParaView 5.11's paraview_plugin_build adds the
+# directory of each scanned paraview.plugin as a subdirectory, which for ours would be this
+# one; so the plugin's CMake code lives in Plugin/ and, after the scan, the file's recorded
+# location (ParaViewPlugin.cmake's property _paraview_plugin_<name>_file, read only for its
+# directory) points there.
 paraview_plugin_scan(
-  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/paraview.plugin"
   PROVIDES_PLUGINS plugins
   ENABLE_BY_DEFAULT ON
   HIDE_PLUGINS_FROM_CACHE ON)
+set_property(GLOBAL PROPERTY _paraview_plugin_HybridVolume_file
+  "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin")
 paraview_plugin_build(
   RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
   LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
