@@ -10,6 +10,16 @@ add_test(NAME HybridVolume.Style.ClangFormat
     -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckClangFormat.cmake")
 set_tests_properties(HybridVolume.Style.ClangFormat PROPERTIES LABELS style TIMEOUT 300)
 
+# ---- Generated sources: the exact integral's coefficient tables are the generator's output.
+find_program(HVR_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME HybridVolume.Style.GeneratedTables
+  COMMAND "${CMAKE_COMMAND}" -DPYTHON=${HVR_SYSTEM_PYTHON}
+    -DGENERATOR=${PROJECT_SOURCE_DIR}/scripts/gen_exact_integral_tables.py
+    -DFILE=${PROJECT_SOURCE_DIR}/Rendering/Core/HvrExactIntegralTables.inc
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/HvrExactIntegralTables.inc
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckGeneratedTables.cmake")
+set_tests_properties(HybridVolume.Style.GeneratedTables PROPERTIES LABELS style TIMEOUT 120)
+
 # ---- The ParaView plugin: loads in pvbatch and in the GUI.
 set(_hvr_plugin "$<TARGET_FILE:HybridVolume>")
 find_program(PVBATCH_EXECUTABLE pvbatch)

@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Generates the coefficient tables of Rendering/Core/HvrExactIntegral.cxx (needs mpmath).
 
-    python3 scripts/gen_exact_integral_tables.py > /tmp/tables.inc
+    python3 scripts/gen_exact_integral_tables.py > Rendering/Core/HvrExactIntegralTables.inc
 
-and paste the output over the "generated" block of HvrExactIntegral.cxx, then
-`clang-format -i` it (the committed tables are exactly that: regenerating reproduces the
-file). Everything it prints is derived here from first principles (exact rationals for the
+(HvrExactIntegral.cxx includes that file; the committed file is exactly the output, which
+the test HybridVolume.Style.GeneratedTables checks by running this script: Debian's
+python3-mpmath). Everything it prints is derived here from first principles (exact rationals for the
 series, 50-digit mpmath for the special functions), and it checks what it prints:
 
 1. The thin and moderate series (HvrExactIntegral.h, "Series"): with m = (a + b) / 2,

@@ -13,7 +13,7 @@ PACKAGES=(
   libogg-dev libtiff-dev libdouble-conversion-dev libexpat1-dev libfreetype-dev libjpeg-dev
   libpng-dev zlib1g-dev libx11-dev libxt-dev python3-dev python3-mpi4py xvfb xauth
   libgl1-mesa-dri libgtest-dev nlohmann-json3-dev libhwy-dev libtbb-dev cmake g++ make time
-  clang-format
+  clang-format python3-mpmath
 )
 
 missing=()
